@@ -21,6 +21,7 @@ from ..constants import (
     ISA_SEA_LEVEL_TEMPERATURE_K,
     STANDARD_GRAVITY_M_S2,
 )
+from ..units import DECK_UNIT_SYSTEMS
 from ._schema import Section, param
 
 __all__ = [
@@ -41,7 +42,7 @@ __all__ = [
 ]
 
 #: Deck unit systems parafsi can write (mass-length-time).
-UNIT_SYSTEMS = ("kg-m-s", "t-mm-s", "kg-mm-ms")
+UNIT_SYSTEMS = tuple(DECK_UNIT_SYSTEMS)
 CASE_KINDS = ("infinite_mass", "finite_mass")
 #: D0 of the seed paper's parachute, its Table 1 [m].
 SEED_NOMINAL_DIAMETER_M = 2.72

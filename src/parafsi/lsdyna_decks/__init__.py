@@ -15,6 +15,9 @@ Layers, bottom up:
 
 from __future__ import annotations
 
+from ..units import DECK_UNIT_SYSTEMS as UNIT_SYSTEMS
+from ..units import DIMENSIONS, UnitSystem
+from ..units import deck_unit_system as unit_system
 from ._base import Keyword, Record
 from .builders import BUILDERS, build_deck, build_finite_mass_deck, build_infinite_mass_deck
 from .check import CheckReport, check_deck
@@ -26,7 +29,6 @@ from .keywords import __all__ as _keyword_names
 from .sweep import write_case_deck, write_sweep
 from .tables import *  # noqa: F403
 from .tables import __all__ as _table_names
-from .units import DIMENSIONS, UNIT_SYSTEMS, UnitSystem, unit_system
 
 __all__ = [
     "BUILDERS",

@@ -36,10 +36,11 @@ from numpy.typing import NDArray
 from .._exceptions import ParameterError
 from ..constants import GAMMA_AIR
 from ..meshing.model import PART_IDS, AirBoxMesh, StructureMesh
+from ..units import UnitSystem
+from ..units import deck_unit_system as unit_system
 from . import keywords as K
 from . import tables as T
 from .deck import Deck
-from .units import UnitSystem, unit_system
 
 __all__ = ["BUILDERS", "IDS", "build_deck", "build_finite_mass_deck",
            "build_infinite_mass_deck", "coupling_nquad"]

@@ -27,10 +27,10 @@ import numpy as np
 
 from .._exceptions import ReadError, WriteError
 from .._io import atomic_open
+from ..units import UnitSystem
 from ._base import Chunk, Keyword
 from .fields import FieldOverflow
 from .tables import Include, Title
-from .units import UnitSystem
 
 __all__ = ["MAIN_FILE", "Deck", "RenderedDeck", "compute_checksum", "verify_checksum"]
 

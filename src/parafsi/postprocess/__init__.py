@@ -17,6 +17,7 @@ Examples
 
 from __future__ import annotations
 
+from ..units import DIMENSIONS, UNIT_SYSTEMS, UnitSystem
 from ._area import DEFAULT_RESOLUTION, ProjectedArea, projected_area
 from ._ascii import ASCII_FORMATS, AsciiFormat, read_ascii, register_ascii_format
 from ._binout import read_binout
@@ -34,7 +35,6 @@ from ._result import RunResult, Series
 from ._run import RESULT_FORMATS, ResultFormat, read_run, register_format
 from ._status import TerminationStatus, read_status
 from ._summary import SUMMARY_COLUMNS, summary_row, write_history, write_summary
-from ._units import DIMENSIONS, UNIT_SYSTEMS, UnitSystem
 
 __all__ = [
     "ASCII_FORMATS",

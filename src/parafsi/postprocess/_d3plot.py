@@ -27,9 +27,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._exceptions import ParameterError, ReadError
+from ..units import UnitSystem
 from ._area import DEFAULT_RESOLUTION, projected_area
 from ._lasso import lasso_dyna
-from ._units import UnitSystem
 
 __all__ = ["AreaHistory", "D3plotInfo", "d3plot_area", "d3plot_family", "inspect_d3plot",
            "select_canopy_parts"]

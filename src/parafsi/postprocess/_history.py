@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._exceptions import ReadError
-from ._units import DIMENSIONS, UnitSystem
+from ..units import DIMENSIONS, UnitSystem
 
 __all__ = ["Channel", "TimeHistory"]
 

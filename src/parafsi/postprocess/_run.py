@@ -20,6 +20,8 @@ from typing import Any
 import numpy as np
 
 from .._exceptions import ParameterError, ReadError
+from ..units import UNIT_SYSTEMS
+from ..units import unit_system as unit_system_named
 from ._area import DEFAULT_RESOLUTION
 from ._ascii import ASCII_FORMATS, read_ascii
 from ._binout import BINOUT_NAME, is_lsda, read_binout
@@ -29,7 +31,6 @@ from ._history import TimeHistory
 from ._native import NATIVE_RESULT, read_native
 from ._result import RunResult, Series, make_series
 from ._status import _STDOUT_NAMES, read_status
-from ._units import UNIT_SYSTEMS, get_unit_system
 
 __all__ = ["RESULT_FORMATS", "ResultFormat", "read_run", "register_format"]
 
@@ -225,7 +226,7 @@ def _read_embedded(run_dir: Path, case, problems: list[str]) -> RunResult:
 
 def _units(unit_system: str | None, doc: dict, notes: list[str]):
     if unit_system is not None:
-        return get_unit_system(unit_system), "user"
+        return unit_system_named(unit_system), "user"
     name = doc.get("unit_system")
     if name:
         if name not in UNIT_SYSTEMS:
