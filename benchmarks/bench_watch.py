@@ -37,7 +37,7 @@ from parafsi.groundstation import (
     UdpSource,
     WatchLoop,
     WatchSettings,
-    read_area_geojson,
+    read_landing_area,
 )
 from parafsi.groundstation.dynamics_adapter import MonteCarloPredictor
 from parafsi.groundstation.predictor import analytic_predictor_from_case
@@ -114,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
     cfg = next((c for c in load_sweep(args.case).cases() if c.case.kind == "finite_mass"),
                None) or load_sweep(args.case).base
     table = AeroTable.read(args.table)
-    area = read_area_geojson(args.area, ground_altitude_m=args.ground_altitude)
+    area = read_landing_area(args.area, ground_altitude_m=args.ground_altitude)
     configs = [("analytic", analytic_predictor_from_case(cfg, table))]
     for n in args.samples:
         mcp = MonteCarloPredictor.from_case(cfg, table, samples=n, frame=area.frame)

@@ -24,7 +24,7 @@ import math
 from pathlib import Path
 
 from parafsi._io import atomic_write_text
-from parafsi.groundstation import WindFileSource, read_area_geojson
+from parafsi.groundstation import WindFileSource, read_landing_area
 from parafsi.groundstation.simulate import balloon_track, nmea_log_lines
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,10 +42,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("-o", "--out", default=str(ROOT / "examples" / "balloon_drift.nmea"))
     p.add_argument("--duration", type=float, default=120.0, help="log length [s]")
     args = p.parse_args(argv)
-    area = read_area_geojson(ROOT / "examples" / "landing_area.geojson",
+    area = read_landing_area(ROOT / "examples" / "landing_area.geojson",
                              ground_altitude_m=GROUND_ALTITUDE_M)
     wind = WindFileSource(ROOT / "examples" / "wind_profile.csv").poll().profile
-    vn, ve = (float(v) for v in wind.velocity_at(HEIGHT_M))
+    vn, ve = (float(v) for v in wind.velocity(HEIGHT_M))
     cn, ce = area.centre_ne_m
     # Where the balloon must be at CROSSING_S for the impact to land on the area centre.
     n0 = cn - DRIFT_NE_M[0] - vn * CROSSING_S

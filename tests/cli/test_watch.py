@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from parafsi.cli import main
-from parafsi.groundstation import format_gga, format_rmc, read_area_geojson
+from parafsi.groundstation import format_gga, format_rmc, read_landing_area
 
 REPO = Path(__file__).resolve().parents[2]
 EX = REPO / "examples"
@@ -47,7 +47,7 @@ def test_replay_of_the_example_log(tmp_path, capsys):
     # Every GO has >= 80 % of its circle inside the field (75 % while held), checked
     # independently from the printed centre and radius; they are rounded to 1 cm, which moves
     # the overlap of an ~8 m circle by up to ~2e-3.
-    area = read_area_geojson(EX / "landing_area.geojson", ground_altitude_m=50.0)
+    area = read_landing_area(EX / "landing_area.geojson", ground_altitude_m=50.0)
     for r in go:
         f = area.overlap(r["impact_north_m"], r["impact_east_m"], r["radius_m"])
         assert f >= 0.75 - 2e-3 and r["overlap"] == pytest.approx(f, abs=2e-3)
@@ -84,8 +84,8 @@ def _free_port(kind=socket.SOCK_DGRAM) -> int:
 
 
 def _epoch(k: int) -> bytes:
-    area = read_area_geojson(EX / "landing_area.geojson", ground_altitude_m=50.0)
-    lat, lon, alt = area.frame.to_geodetic(-200.0 + 3.0 * k, 0.0, -146.0)
+    area = read_landing_area(EX / "landing_area.geojson", ground_altitude_m=50.0)
+    lat, lon, alt = area.frame.from_ground_ned(-200.0 + 3.0 * k, 0.0, -146.0)
     tod = 36000.0 + k
     return (format_rmc(time_of_day_s=tod, date=dt.date(2024, 5, 3), lat_rad=float(lat),
                        lon_rad=float(lon), speed_m_s=3.0, course_rad=0.0) + "\r\n"

@@ -15,7 +15,7 @@ import datetime as dt
 import math
 from pathlib import Path
 
-from parafsi.groundstation.area import parse_area_circle
+from parafsi.groundstation import parse_area_circle
 from parafsi.groundstation.predictor import AnalyticPredictor
 from parafsi.groundstation.simulate import balloon_track, nmea_log_lines, write_wind_csv
 from parafsi.groundstation.wind import WindProfile

@@ -11,11 +11,13 @@ from scipy.optimize import brentq
 from shapely.geometry import Point
 
 from parafsi import ParameterError, ReadError
-from parafsi.groundstation.area import (
-    circle_circle_overlap,
-    parse_area_circle,
-    read_area_geojson,
-)
+from parafsi.dynamics.decision import CircleArea, overlap_fraction
+from parafsi.groundstation import parse_area_circle, read_landing_area
+
+
+def circle_circle_overlap(d, r, big_r):
+    """Fraction of a circle of radius r at distance d inside a circle of radius big_r."""
+    return overlap_fraction((d, 0.0), r, CircleArea(center_ne_m=(0.0, 0.0), radius_m=big_r))
 
 
 def test_lens_sanity_value():
@@ -71,9 +73,9 @@ def _square_geojson(path, half_deg_lat, half_deg_lon, **props):
 def test_geojson_polygon_overlap(tmp_path):
     path = tmp_path / "dz.geojson"
     _square_geojson(path, 0.0005, 0.0005, name="DZ", ground_altitude_m=80.0)
-    area = read_area_geojson(path)
+    area = read_landing_area(path)
     assert area.name == "DZ" and area.frame.ground_altitude_m == 80.0
-    ring = area.boundary_ne_m()[0]
+    ring = area.outlines_ne_m()[0]
     half_n = 0.5 * (ring[:, 0].max() - ring[:, 0].min())
     half_e = 0.5 * (ring[:, 1].max() - ring[:, 1].min())
     # 0.0005 deg of latitude is ~55.5 m; the frame is centred on the centroid.
@@ -89,14 +91,14 @@ def test_geojson_needs_a_ground_altitude_and_an_area(tmp_path):
     path = tmp_path / "dz.geojson"
     _square_geojson(path, 0.0005, 0.0005)
     with pytest.raises(ParameterError, match="ground altitude"):
-        read_area_geojson(path)
-    assert read_area_geojson(path, ground_altitude_m=5.0).frame.ground_altitude_m == 5.0
+        read_landing_area(path)
+    assert read_landing_area(path, ground_altitude_m=5.0).frame.ground_altitude_m == 5.0
     path.write_text(json.dumps({"type": "Point", "coordinates": [116, 40]}))
     with pytest.raises(ReadError, match="no area found"):
-        read_area_geojson(path, ground_altitude_m=0.0)
+        read_landing_area(path, ground_altitude_m=0.0)
     path.write_text("{")
     with pytest.raises(ReadError, match="not valid JSON"):
-        read_area_geojson(path, ground_altitude_m=0.0)
+        read_landing_area(path, ground_altitude_m=0.0)
 
 
 def test_geojson_point_with_radius_is_a_circle_and_first_area_wins(tmp_path):
@@ -109,6 +111,6 @@ def test_geojson_point_with_radius_is_a_circle_and_first_area_wins(tmp_path):
         {"type": "Feature", "properties": {},
          "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 0]]]}},
     ]}))
-    area = read_area_geojson(path)
+    area = read_landing_area(path)
     assert area.radius_m == 25.0 and area.frame.ground_altitude_m == 12.5
     assert math.degrees(area.frame.lat0_rad) == pytest.approx(40.0)

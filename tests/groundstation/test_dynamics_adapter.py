@@ -15,8 +15,8 @@ import pytest
 
 import parafsi.dynamics.montecarlo as mc
 from parafsi.config import load_sweep
+from parafsi.groundstation import LocalFrame
 from parafsi.groundstation.dynamics_adapter import DEFAULT_WATCH_SAMPLES, MonteCarloPredictor
-from parafsi.groundstation.geodesy import LocalFrame
 from parafsi.groundstation.predictor import Predictor, ReleaseState
 from parafsi.groundstation.wind import WindProfile
 from parafsi.surrogate import AeroTable
@@ -32,7 +32,7 @@ def case_and_table():
 
 
 def _state(frame: LocalFrame) -> ReleaseState:
-    lat, lon, alt = frame.to_geodetic(-120.0, 40.0, -146.0)
+    lat, lon, alt = frame.from_ground_ned(-120.0, 40.0, -146.0)
     return ReleaseState(time_s=0.0, north_m=-120.0, east_m=40.0, down_m=-146.0,
                         v_north_m_s=-2.5, v_east_m_s=3.5, v_down_m_s=0.2, lat_rad=float(lat),
                         lon_rad=float(lon), altitude_msl_m=float(alt), fix_time_s=0.0,
@@ -41,7 +41,7 @@ def _state(frame: LocalFrame) -> ReleaseState:
 
 def test_translation_to_and_from_the_dynamics_api(case_and_table, monkeypatch):
     cfg, table = case_and_table
-    frame = LocalFrame(lat0_rad=math.radians(40.0), lon0_rad=math.radians(116.0),
+    frame = LocalFrame.on_ground(lat0_rad=math.radians(40.0), lon0_rad=math.radians(116.0),
                        ground_altitude_m=50.0)
     seen = {}
     # The stand-in puts the mean impact 30 m north and 20 m east of the release point.
@@ -73,11 +73,11 @@ def test_translation_to_and_from_the_dynamics_api(case_and_table, monkeypatch):
         r = seen["release"]
         assert r.height_m == pytest.approx(146.0)
         np.testing.assert_allclose(r.velocity_ned_m_s, [-2.5, 3.5, 0.2])
-        n, e, _ = frame.to_ned(math.radians(r.latitude_deg), math.radians(r.longitude_deg),
+        n, e, _ = frame.to_ground_ned(math.radians(r.latitude_deg), math.radians(r.longitude_deg),
                                50.0 + 146.0)
         assert (float(n), float(e)) == pytest.approx((-120.0, 40.0), abs=1e-6)
         # Wind: the very profile object, with its roughness length.
-        assert seen["wind"] is wind.to_dynamics()
+        assert seen["wind"] is wind
         np.testing.assert_allclose(seen["wind"].north_m_s, wind.north_m_s)
         assert seen["wind"].roughness_length_m == 0.05
         assert seen["settings"].seed == cfg.descent.mc_seed and seen["nominal"] is False

@@ -7,16 +7,16 @@ import math
 import numpy as np
 import pytest
 
+from parafsi.groundstation import LocalFrame
 from parafsi.groundstation.estimator import EstimatorSettings, ReleaseStateEstimator
 from parafsi.groundstation.fixes import GpsFix
-from parafsi.groundstation.geodesy import LocalFrame
 
-FRAME = LocalFrame(lat0_rad=math.radians(40.0), lon0_rad=math.radians(116.0),
+FRAME = LocalFrame.on_ground(lat0_rad=math.radians(40.0), lon0_rad=math.radians(116.0),
                    ground_altitude_m=100.0)
 
 
 def _fix(t, n, e, h, **kw) -> GpsFix:
-    lat, lon, alt = FRAME.to_geodetic(n, e, -h)
+    lat, lon, alt = FRAME.from_ground_ned(n, e, -h)
     return GpsFix(time_s=t, lat_rad=float(lat), lon_rad=float(lon), altitude_msl_m=float(alt),
                   **kw)
 

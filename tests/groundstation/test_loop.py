@@ -147,7 +147,7 @@ def test_csv_nan_fix_gives_no_go_and_recovery(tmp_path):
     for k, t in enumerate(tr.time_s):
         if k in (6, 7):                          # silence after the bad fix
             continue
-        lat, lon, alt = f.to_geodetic(tr.north_m[k], tr.east_m[k], -tr.height_m[k])
+        lat, lon, alt = f.from_ground_ned(tr.north_m[k], tr.east_m[k], -tr.height_m[k])
         lat_txt = "nan" if k == 5 else f"{math.degrees(float(lat)):.9f}"
         rows.append(f"{t:.3f},{lat_txt},{math.degrees(float(lon)):.9f},{float(alt):.3f}")
     gps = tmp_path / "gps.csv"
@@ -273,7 +273,7 @@ def test_duration_and_paced_replay(replay):
 def _epoch_lines(k: int) -> list[bytes]:
     tr = sc.track(10.0)
     f = sc.area().frame
-    lat, lon, alt = f.to_geodetic(tr.north_m[k], tr.east_m[k], -tr.height_m[k])
+    lat, lon, alt = f.from_ground_ned(tr.north_m[k], tr.east_m[k], -tr.height_m[k])
     tod = 36000.0 + k
     return [format_rmc(time_of_day_s=tod, date=dt.date(2024, 5, 3), lat_rad=float(lat),
                        lon_rad=float(lon), speed_m_s=5.0, course_rad=math.pi / 2).encode(),
@@ -479,3 +479,57 @@ def test_serial_line_without_newline_is_cut(tmp_path):
                   settings=WatchSettings(max_fixes=1, duration_s=20.0, view_png=False))
     server.close()
     assert s.stop_reason == "max_fixes" and s.counts["garbage"] >= 1 and s.counts["fix"] == 1
+
+
+# -- issue 15: bogus wind profiles at a 146 m release ------------------------------------
+
+
+def _drift_log(path, height_m):
+    """A balloon at ``height_m`` whose predicted impact sits on the area centre (GO)."""
+    from parafsi.groundstation.simulate import balloon_track, nmea_log_lines
+
+    drift = sc.WIND_A.integral(height_m)[1] / sc.DESCENT_M_S + 5.0 * sc.LATENCY_S
+    tr = balloon_track(frame=sc.area().frame, wind=sc.WIND_A, start_time_s=sc.START_S,
+                       start_north_m=0.0, start_east_m=-drift, height_m=height_m,
+                       duration_s=8.0)
+    path.write_bytes(("\r\n".join(nmea_log_lines(tr)) + "\r\n").encode())
+
+
+@pytest.mark.parametrize(("levels", "codes"), [
+    (["0,5,270", "100,5,270", "200,5,270"], {"go"}),               # control: real coverage
+    (["20,5,270"], {"wind_coverage"}),                              # stops at 20 m
+    (["20,5,270", "99999,5,270"], {"wind_unreadable"}),             # sentinel: refused
+    (["20,5,270", "1e12,5,270"], {"wind_unreadable"}),
+    (["20,5,270", "30000,5,270"], {"wind_gap"}),                    # plausible but no coverage
+])
+def test_bogus_wind_profile_is_no_go_at_146_m(tmp_path, levels, codes):
+    log, wind = tmp_path / "b.nmea", tmp_path / "wind.csv"
+    _drift_log(log, 146.0)
+    wind.write_text("altitude_m,speed_m_s,direction_deg\n" + "\n".join(levels) + "\n")
+    recs = []
+    run_watch(gps=str(log), wind=str(wind), area=sc.area(), predictor=sc.predictor(),
+              settings=WatchSettings(speed=math.inf, max_fixes=6, view_png=False),
+              on_decision=recs.append)
+    got = {r["code"] for r in recs[1:]}                 # the first fix has no velocity yet
+    assert codes <= got and (("go" in got) == ("go" in codes))
+    assert all(r["decision"] == "NO-GO" for r in recs if r["code"] != "go")
+
+
+@pytest.mark.parametrize(("layers", "code"), [
+    (["20,5,270", "99999,5,270"], "wind_coverage"),     # the sentinel layer is refused
+    (["20,5,270", "1e12,5,270"], "wind_coverage"),
+    (["20,5,270", "30000,5,270"], "wind_gap"),
+])
+def test_bogus_wind_layers_are_no_go_at_146_m(tmp_path, layers, code):
+    log, stream = tmp_path / "b.nmea", tmp_path / "layers.csv"
+    _drift_log(log, 146.0)
+    t0 = sc.START_S - 1.0
+    stream.write_text("time,altitude_m,speed_m_s,direction_deg\n"
+                      + "".join(f"{t0:.1f},{row}\n" for row in layers))
+    recs = []
+    s = run_watch(gps=str(log), wind=str(stream), area=sc.area(), predictor=sc.predictor(),
+                  settings=WatchSettings(speed=math.inf, max_fixes=6, view_png=False),
+                  on_decision=recs.append)
+    assert {r["code"] for r in recs[1:]} == {code}
+    if "e12" in layers[1] or "99999" in layers[1]:
+        assert s.counts["wind_garbage"] == 1

@@ -22,7 +22,7 @@ from parafsi.groundstation.wind import (
 
 def test_direction_is_where_the_wind_blows_from():
     p = WindProfile.from_speed_direction([10.0], [4.0], [math.radians(270.0)])   # westerly
-    n, e = p.velocity_at(10.0)
+    n, e = p.velocity(10.0)
     assert float(n) == pytest.approx(0.0, abs=1e-12)
     assert float(e) == pytest.approx(4.0, abs=1e-12)
 
@@ -31,14 +31,14 @@ def test_interpolates_components_across_north():
     # 350 deg and 10 deg: halfway is a pure northerly (toward south), not a southerly.
     p = WindProfile.from_speed_direction([0.0, 100.0], [5.0, 5.0],
                                          [math.radians(350.0), math.radians(10.0)])
-    n, e = p.velocity_at(50.0)
+    n, e = p.velocity(50.0)
     assert float(e) == pytest.approx(0.0, abs=1e-12)
     assert float(n) == pytest.approx(-5.0 * math.cos(math.radians(10.0)), rel=1e-12)
 
 
 def test_log_law_below_the_lowest_level_and_hold_above_the_top():
     p = WindProfile(altitude_m=(10.0, 100.0), north_m_s=(2.0, 4.0), east_m_s=(0.0, 0.0))
-    n, _ = p.velocity_at(np.array([0.0, ROUGHNESS_LENGTH_M, 1.0, 10.0, 500.0]))
+    n, _ = p.velocity(np.array([0.0, ROUGHNESS_LENGTH_M, 1.0, 10.0, 500.0]))
     expected = 2.0 * math.log(1.0 / ROUGHNESS_LENGTH_M) / math.log(10.0 / ROUGHNESS_LENGTH_M)
     np.testing.assert_allclose(n, [0.0, 0.0, expected, 2.0, 4.0], atol=1e-12)
 
@@ -48,7 +48,7 @@ def test_integral_matches_fine_quadrature(top):
     p = WindProfile(altitude_m=(10.0, 50.0, 100.0), north_m_s=(2.0, -1.0, 4.0),
                     east_m_s=(1.0, 3.0, 3.0))
     z = np.linspace(0.0, top, 400_001)
-    n, e = p.velocity_at(z)
+    n, e = p.velocity(z)
     # Trapezoid error on 4e5 panels is ~1e-7 m2/s near the log-law kink; 1e-5 rel is ample.
     ref = (np.trapezoid(n, z), np.trapezoid(e, z))
     np.testing.assert_allclose(p.integral(top), ref, rtol=1e-5, atol=1e-7)
@@ -64,14 +64,14 @@ def test_profile_rules():
 def test_profile_csv_and_json_formats():
     text = "# comment\naltitude_agl_m,speed_m_s,direction_deg\n100,5,180\n10,2,180\n"
     p = read_profile_text(text, source="w.csv")
-    assert p.altitude_m == (10.0, 100.0)                  # sorted
-    assert p.north_m_s == pytest.approx((2.0, 5.0))        # from the south: toward north
+    assert tuple(p.altitude_m) == (10.0, 100.0)           # sorted
+    assert tuple(p.north_m_s) == pytest.approx((2.0, 5.0))  # from the south: toward north
     q = read_profile_text('{"altitude_m": [10, 100], "north_m_s": [1, 2], "east_m_s": [0, 0]}',
                           source="w.json", suffix=".json")
-    assert q.north_m_s == (1.0, 2.0)
+    assert tuple(q.north_m_s) == (1.0, 2.0)
     with pytest.raises(ReadError, match="needs an altitude column"):
         read_profile_text("a,b\n1,2\n", source="bad.csv")
-    with pytest.raises(ReadError, match="row 3"):
+    with pytest.raises(ReadError, match="line 3"):
         read_profile_text("altitude_m,speed_m_s,direction_deg\n1,2,3\n4,x,6\n", source="b.csv")
 
 
@@ -121,10 +121,10 @@ def test_layer_stream_merges_and_expires():
     s.add(WindLayer(time_s=10.0, altitude_m=10.0, north_m_s=2.0, east_m_s=0.0), 10.0)
     s.add(WindLayer(time_s=20.0, altitude_m=103.0, north_m_s=3.0, east_m_s=0.0), 20.0)
     p = s.poll(30.0)
-    assert p.status == "ok" and p.profile.altitude_m == (10.0, 103.0)
-    assert p.profile.north_m_s == (2.0, 3.0) and p.profile.time_s == 20.0
+    assert p.status == "ok" and tuple(p.profile.altitude_m) == (10.0, 103.0)
+    assert tuple(p.profile.north_m_s) == (2.0, 3.0) and p.profile.time_s == 20.0
     s.add(WindLayer(time_s=None, altitude_m=50.0, north_m_s=0.0, east_m_s=0.0), 115.0)
     p = s.poll(115.0)                                     # the 10 m layer (t = 10) expired
-    assert p.profile.altitude_m == (50.0, 103.0)
+    assert tuple(p.profile.altitude_m) == (50.0, 103.0)
     gone = s.poll(300.0)
     assert gone.profile is None and gone.status == "expired"

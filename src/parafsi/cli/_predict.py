@@ -182,7 +182,8 @@ def run(args: argparse.Namespace) -> int:
     elif args.area_circle is not None:
         lat, lon, radius = args.area_circle
         area = CircleArea.from_geodetic(lat, lon, radius, frame)
-    decision = decide_release(pred, area, threshold=d.go_threshold) if area else None
+    decision = (decide_release(pred, area, threshold=d.go_threshold, wind=wind,
+                               release_height_m=release.height_m) if area else None)
     imp = result.impact
     out = Path(args.output)
     doc = prediction_document(

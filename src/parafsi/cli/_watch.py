@@ -142,10 +142,10 @@ def _pick_case(sweep: Any) -> Any:
 
 
 def _area(args: argparse.Namespace) -> Any:
-    from ..groundstation import parse_area_circle, read_area_geojson
+    from ..groundstation import parse_area_circle, read_landing_area
 
     if args.area is not None:
-        return read_area_geojson(args.area, ground_altitude_m=args.ground_altitude)
+        return read_landing_area(args.area, ground_altitude_m=args.ground_altitude)
     if args.ground_altitude is None:
         raise ParameterError("--area-circle needs --ground-altitude M: the ground altitude of "
                              "the landing area above mean sea level [m], to turn GPS altitudes "

@@ -23,6 +23,7 @@ from .decision import (
     circle_intersection_area,
     decide_release,
     overlap_fraction,
+    parse_area_circle,
     read_landing_area,
 )
 from .document import PREDICTION_FORMAT, prediction_document
@@ -48,10 +49,13 @@ from .simulation import (
 from .wind import (
     DrydenScales,
     PerturbationField,
+    WindCoverage,
     WindProfile,
     dryden_field,
     dryden_low_altitude,
+    read_profile_text,
     read_wind_csv,
+    read_wind_file,
 )
 
 __all__ = [
@@ -81,6 +85,7 @@ __all__ = [
     "StaticLineTrigger",
     "Uncertainty",
     "UniformAtmosphere",
+    "WindCoverage",
     "WindProfile",
     "as_aero_data",
     "calibrate_drop",
@@ -91,9 +96,12 @@ __all__ = [
     "dryden_low_altitude",
     "monte_carlo",
     "overlap_fraction",
+    "parse_area_circle",
     "predict_impact",
     "prediction_document",
     "read_landing_area",
+    "read_profile_text",
     "read_wind_csv",
+    "read_wind_file",
     "system_energy",
 ]

@@ -22,10 +22,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._exceptions import ParameterError, ReadError
-from .._validation import check_interval, check_nonnegative, check_positive
+from .._validation import check_finite, check_interval, check_nonnegative, check_positive
 from .geodesy import LocalFrame
+from .wind import MAX_EXTRAPOLATION_M, MAX_LEVEL_GAP_M, WindProfile
 
 __all__ = [
+    "RELEASE_CODES",
     "CircleArea",
     "PolygonArea",
     "ReleaseDecision",
@@ -33,7 +35,9 @@ __all__ = [
     "decide_release",
     "first_area_feature",
     "load_geojson",
+    "meets_threshold",
     "overlap_fraction",
+    "parse_area_circle",
     "read_landing_area",
 ]
 
@@ -65,45 +69,105 @@ def circle_intersection_area(distance_m: float, r1_m: float, r2_m: float) -> flo
     return a1 + a2 - 0.5 * math.sqrt(max(k, 0.0))
 
 
-@dataclass(frozen=True, kw_only=True, slots=True)
+def _describe_origin(frame: LocalFrame | None, centre_ne_m: NDArray) -> dict:
+    if frame is None:
+        return {"center_north_m": float(centre_ne_m[0]), "center_east_m": float(centre_ne_m[1])}
+    if np.any(centre_ne_m):
+        lat, lon = frame.to_geodetic(centre_ne_m[0], centre_ne_m[1])
+        lat, lon = float(lat), float(lon)
+    else:
+        lat, lon = frame.latitude_deg, frame.longitude_deg
+    return {"lat_deg": lat, "lon_deg": lon, "ground_altitude_m": frame.ground_altitude_m}
+
+
+@dataclass(frozen=True, kw_only=True, slots=True, eq=False)
 class CircleArea:
     """Circular landing area.
 
     Parameters
     ----------
     center_ne_m : array_like
-        Centre (north, east) in the release frame [m].
+        Centre (north, east) in ``frame`` [m] (the release frame of ``parafsi predict``, or
+        the landing area's own ground frame of ``parafsi watch``, centred on it: (0, 0)).
     radius_m : float
         Radius [m].
+    frame : LocalFrame or None, default: None
+        The frame the centre is given in (for logs and geodetic output).
+    name : str, default: "circle"
+        Label for logs and plots.
     """
 
     center_ne_m: NDArray[np.float64]
     radius_m: float
+    frame: LocalFrame | None = None
+    name: str = "circle"
 
     def __post_init__(self) -> None:
         c = np.asarray(self.center_ne_m, float)
         if c.shape != (2,) or not np.all(np.isfinite(c)):
             raise ParameterError(f"CircleArea: 'center_ne_m' must be 2 finite numbers "
                                  f"(north, east) in m. Got {self.center_ne_m!r}.")
+        c.setflags(write=False)
         object.__setattr__(self, "center_ne_m", c)
         check_positive("CircleArea", "radius_m", self.radius_m, unit="m")
 
     @classmethod
     def from_geodetic(cls, latitude_deg: float, longitude_deg: float, radius_m: float,
-                      frame: LocalFrame) -> CircleArea:
-        """A circle given by its centre's latitude/longitude [deg] and radius [m]."""
+                      frame: LocalFrame, *, name: str = "circle") -> CircleArea:
+        """A circle given by its centre's latitude/longitude [deg] and radius [m].
+
+        Parameters
+        ----------
+        latitude_deg, longitude_deg : float
+            Centre [deg].
+        radius_m : float
+            Radius [m].
+        frame : LocalFrame
+            The frame to place it in.
+        name : str, default: "circle"
+            Label.
+
+        Returns
+        -------
+        CircleArea
+        """
         ned = frame.to_ned(latitude_deg, longitude_deg)
-        return cls(center_ne_m=ned[:2], radius_m=radius_m)
+        return cls(center_ne_m=ned[:2], radius_m=radius_m, frame=frame, name=name)
 
     @property
     def area_m2(self) -> float:
         """Area [m2]."""
         return math.pi * self.radius_m**2
 
+    @property
+    def centre_ne_m(self) -> NDArray[np.float64]:
+        """Reference point of the area (north, east) [m]: its centre."""
+        return self.center_ne_m
+
+    def overlap(self, north_m: float, east_m: float, radius_m: float) -> float:
+        """Fraction of the circle (centre north/east [m], radius [m] >= 0) inside the area
+        [-]: the exact lens formula (:func:`circle_intersection_area`); radius 0 is a point
+        test."""
+        r = check_nonnegative("CircleArea.overlap", "radius_m", radius_m, unit="m")
+        d = math.hypot(north_m - self.center_ne_m[0], east_m - self.center_ne_m[1])
+        if r == 0.0:
+            return 1.0 if d < self.radius_m else 0.0
+        lens = circle_intersection_area(d, r, self.radius_m)
+        return min(1.0, max(0.0, lens / (math.pi * r * r)))
+
     def outline_ne_m(self, n: int = 256) -> NDArray[np.float64]:
         """Closed outline (north, east) [m], shape (n + 1, 2)."""
         a = np.linspace(0.0, 2 * math.pi, n + 1)
         return self.center_ne_m + self.radius_m * np.stack([np.cos(a), np.sin(a)], axis=1)
+
+    def outlines_ne_m(self) -> list[NDArray[np.float64]]:
+        """The outline as a one-ring list (the same shape as :meth:`PolygonArea.outlines_ne_m`)."""
+        return [self.outline_ne_m()]
+
+    def describe(self) -> dict:
+        """Plain-dict description for the logs."""
+        return {"kind": "circle", "name": self.name, "radius_m": self.radius_m,
+                **_describe_origin(self.frame, self.center_ne_m)}
 
 
 @dataclass(frozen=True, kw_only=True, slots=True, eq=False)
@@ -114,9 +178,15 @@ class PolygonArea:
     ----------
     geometry : shapely geometry
         Valid polygon(s) with a positive area.
+    frame : LocalFrame or None, default: None
+        The frame the coordinates are in (for logs and geodetic output).
+    name : str, default: "polygon"
+        Label for logs and plots.
     """
 
     geometry: Any
+    frame: LocalFrame | None = None
+    name: str = "polygon"
 
     def __post_init__(self) -> None:
         g = self.geometry
@@ -124,52 +194,98 @@ class PolygonArea:
             raise ParameterError(f"PolygonArea: 'geometry' must be a shapely Polygon or "
                                  f"MultiPolygon. Got {type(g).__name__}.")
         if not g.is_valid or g.area <= 0.0:
-            raise ParameterError("PolygonArea: the landing polygon must be valid (no "
-                                 f"self-intersections) with area > 0 m2. Got {g.area:.3g} m2.")
+            raise ParameterError(f"PolygonArea {self.name!r}: the landing polygon must be "
+                                 "valid (no self-intersections) with area > 0 m2. Got "
+                                 f"{g.area:.3g} m2.")
 
     @classmethod
-    def from_ne(cls, vertices_ne_m: ArrayLike) -> PolygonArea:
-        """A polygon from (north, east) vertices [m]."""
+    def from_ne(cls, vertices_ne_m: ArrayLike, *, frame: LocalFrame | None = None,
+                name: str = "polygon") -> PolygonArea:
+        """A polygon from (north, east) vertices [m].
+
+        Parameters
+        ----------
+        vertices_ne_m : array_like, shape (k, 2)
+            Vertices (north, east) [m], k >= 3.
+        frame : LocalFrame or None, default: None
+            The frame of the vertices.
+        name : str, default: "polygon"
+            Label.
+
+        Returns
+        -------
+        PolygonArea
+        """
         from shapely.geometry import Polygon
 
         v = np.asarray(vertices_ne_m, float)
         if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
             raise ParameterError("PolygonArea.from_ne: need >= 3 (north, east) vertices in m.")
-        return cls(geometry=Polygon(v[:, ::-1]))
+        return cls(geometry=Polygon(v[:, ::-1]), frame=frame, name=name)
 
     @property
     def area_m2(self) -> float:
         """Area [m2]."""
         return float(self.geometry.area)
 
+    @property
+    def centre_ne_m(self) -> NDArray[np.float64]:
+        """Reference point of the area (north, east) [m]: its centroid."""
+        c = self.geometry.centroid
+        return np.array([c.y, c.x])
+
+    def overlap(self, north_m: float, east_m: float, radius_m: float) -> float:
+        """Fraction of the circle (centre north/east [m], radius [m] >= 0) inside the area
+        [-]: shapely with the circle as a ``4 * QUAD_SEGMENTS``-gon, normalised by that
+        polygon's own area; radius 0 is a point test."""
+        from shapely.geometry import Point
+
+        r = check_nonnegative("PolygonArea.overlap", "radius_m", radius_m, unit="m")
+        if r == 0.0:
+            return 1.0 if self.geometry.contains(Point(east_m, north_m)) else 0.0
+        disc = Point(east_m, north_m).buffer(r, quad_segs=QUAD_SEGMENTS)
+        return min(1.0, max(0.0, float(disc.intersection(self.geometry).area / disc.area)))
+
     def outlines_ne_m(self) -> list[NDArray[np.float64]]:
         """Exterior rings as (north, east) arrays [m]."""
         geoms = getattr(self.geometry, "geoms", [self.geometry])
         return [np.asarray(g.exterior.coords)[:, ::-1] for g in geoms]
+
+    def describe(self) -> dict:
+        """Plain-dict description for the logs."""
+        return {"kind": "polygon", "name": self.name, "area_m2": self.area_m2,
+                **_describe_origin(self.frame, self.centre_ne_m)}
 
 
 def overlap_fraction(center_ne_m: ArrayLike, radius_m: float,
                      area: CircleArea | PolygonArea) -> float:
     """Fraction of the circle (centre (north, east) [m], radius [m]) inside ``area`` [-].
 
+    The one overlap rule of parafsi, dispatched to the area type: the exact lens formula
+    (:func:`circle_intersection_area`) for a :class:`CircleArea`, shapely with the circle as a
+    ``4 * QUAD_SEGMENTS``-gon (normalised by that polygon's own area) for a
+    :class:`PolygonArea`. A zero radius is a point test (1 inside, 0 outside); the result is
+    clipped to [0, 1].
+
     Parameters
     ----------
     center_ne_m : array_like, shape (2,)
-        Centre of the circle (north, east) in the release frame [m].
+        Centre of the circle (north, east) in the area's frame [m].
     radius_m : float
-        Radius of the circle [m], > 0.
+        Radius of the circle [m], >= 0.
     area : CircleArea or PolygonArea
         The landing area, in the same frame.
     """
-    check_positive("overlap_fraction", "radius_m", radius_m, unit="m")
+    r = check_nonnegative("overlap_fraction", "radius_m", radius_m, unit="m")
     c = np.asarray(center_ne_m, float)
-    if isinstance(area, CircleArea):
-        d = float(np.hypot(*(c - area.center_ne_m)))
-        return circle_intersection_area(d, radius_m, area.radius_m) / (math.pi * radius_m**2)
-    from shapely.geometry import Point
+    if c.shape != (2,):
+        raise ParameterError(f"overlap_fraction: 'center_ne_m' must be (north, east) in m. "
+                             f"Got {center_ne_m!r}.")
+    return area.overlap(float(c[0]), float(c[1]), r)
 
-    disc = Point(c[1], c[0]).buffer(radius_m, quad_segs=QUAD_SEGMENTS)
-    return float(disc.intersection(area.geometry).area / disc.area)
+
+#: Codes of :class:`ReleaseDecision`: GO, or why not.
+RELEASE_CODES = ("go", "overlap_low", "wind_coverage", "wind_gap")
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -179,6 +295,8 @@ class ReleaseDecision:
     Attributes
     ----------
     go : bool
+    code : str
+        Machine-readable reason, one of :data:`RELEASE_CODES`.
     fraction : float
         Fraction of the predicted circle inside the landing area [-].
     threshold : float
@@ -194,6 +312,7 @@ class ReleaseDecision:
     """
 
     go: bool
+    code: str
     fraction: float
     threshold: float
     radius_m: float
@@ -202,22 +321,52 @@ class ReleaseDecision:
     reason: str
 
 
+def meets_threshold(fraction: float, threshold: float) -> bool:
+    """The GO criterion on the overlap: ``fraction >= threshold``.
+
+    Parameters
+    ----------
+    fraction : float
+        Fraction of the predicted circle inside the landing area [-].
+    threshold : float
+        The required fraction [-].
+
+    Returns
+    -------
+    bool
+    """
+    return fraction >= threshold
+
+
 def decide_release(prediction, area: CircleArea | PolygonArea, *,
-                   threshold: float = 0.8) -> ReleaseDecision:
-    """Decide from a :class:`~parafsi.dynamics.montecarlo.Prediction` (or anything with
-    ``mean_ne_m``, ``radius_m`` and ``probability``) and a landing area.
+                   threshold: float = 0.8, wind: WindProfile | None = None,
+                   release_height_m: float | None = None,
+                   max_level_gap_m: float = MAX_LEVEL_GAP_M,
+                   max_extrapolation_m: float = MAX_EXTRAPOLATION_M) -> ReleaseDecision:
+    """The GO rule for one prediction: enough of the predicted circle inside the area, and
+    (when ``wind`` is given) a wind profile that covers the release height.
 
     Parameters
     ----------
     prediction : Prediction
-        The predicted impact: ``mean_ne_m`` the circle's centre (north, east) [m],
-        ``radius_m`` its radius [m] (>= 0; 0 is treated as 1 um) and ``probability`` its
-        probability content [-].
+        The predicted impact (a :class:`~parafsi.dynamics.montecarlo.Prediction` or
+        anything with ``mean_ne_m``, ``radius_m`` and ``probability``): ``mean_ne_m`` the
+        circle's centre (north, east) [m], ``radius_m`` its radius [m] (>= 0; 0 is treated
+        as 1 um) and ``probability`` its probability content [-].
     area : CircleArea or PolygonArea
-        The landing area, in the release frame.
+        The landing area, in the prediction's frame.
     threshold : float, default: 0.8
         GO when at least this fraction of the predicted circle is inside ``area``, in
         [0, 1] [-].
+    wind : WindProfile or None, default: None
+        The profile the prediction used; NO-GO (code ``wind_coverage`` / ``wind_gap``) when
+        it does not cover ``release_height_m`` (:meth:`WindProfile.coverage`).
+    release_height_m : float or None, default: None
+        Release height above ground [m]; required with ``wind``.
+    max_level_gap_m : float, default: MAX_LEVEL_GAP_M
+        Largest gap between the wind levels around the release height [m].
+    max_extrapolation_m : float, default: MAX_EXTRAPOLATION_M
+        Largest height of the release above the highest wind level [m].
 
     Returns
     -------
@@ -229,45 +378,39 @@ def decide_release(prediction, area: CircleArea | PolygonArea, *,
     r = max(r, 1e-6)
     centre = np.asarray(prediction.mean_ne_m, float)
     frac = overlap_fraction(centre, r, area)
-    if isinstance(area, CircleArea):
-        target = area.center_ne_m
-    else:
-        cen = area.geometry.centroid
-        target = np.array([cen.y, cen.x])
+    target = np.asarray(area.centre_ne_m, float)
     off = target - centre
     dist = float(np.hypot(*off))
     bearing = math.degrees(math.atan2(off[1], off[0])) % 360.0
     p = prediction.probability
     circle = f"the {p:.0%} circle (r = {r:.1f} m)"
-    if frac >= threshold:
+    coverage = None
+    if wind is not None:
+        if release_height_m is None:
+            raise ParameterError("decide_release: 'release_height_m' is needed with 'wind'.")
+        coverage = wind.coverage(release_height_m, max_gap_m=max_level_gap_m,
+                                 max_extrapolation_m=max_extrapolation_m)
+    if coverage is not None and not coverage.ok:
+        code, go = coverage.code, False
+        reason = (f"NO-GO: {coverage.reason} ({frac:.1%} of {circle} would lie inside the "
+                  "landing area).")
+    elif meets_threshold(frac, threshold):
+        code, go = "go", True
         reason = (f"GO: {frac:.1%} of {circle} lies inside the landing area "
                   f"(threshold {threshold:.0%}).")
-        go = True
     elif area.area_m2 < threshold * math.pi * r * r:
+        code, go = "overlap_low", False
         reason = (f"NO-GO: {frac:.1%} of {circle} is inside; the landing area "
                   f"({area.area_m2:.0f} m2) is smaller than {threshold:.0%} of the circle "
                   f"({threshold * math.pi * r * r:.0f} m2), so the criterion cannot be met "
                   "at this radius.")
-        go = False
     else:
+        code, go = "overlap_low", False
         reason = (f"NO-GO: only {frac:.1%} of {circle} is inside the landing area "
                   f"(threshold {threshold:.0%}); the area centre is {dist:.1f} m from the "
                   f"predicted impact, bearing {bearing:.0f} deg.")
-        go = False
-    return ReleaseDecision(go=go, fraction=frac, threshold=threshold, radius_m=r,
+    return ReleaseDecision(go=go, code=code, fraction=frac, threshold=threshold, radius_m=r,
                            probability=p, distance_m=dist, reason=reason)
-
-
-def _polygon_rings(coords: Any, frame: LocalFrame, where: str) -> list[NDArray]:
-    rings = []
-    for ring in coords:
-        arr = np.asarray(ring, float)
-        if arr.ndim != 2 or arr.shape[1] < 2 or arr.shape[0] < 4:
-            raise ReadError(f"{where}: a polygon ring needs >= 4 [lon, lat] positions "
-                            "(closed).")
-        ned = frame.to_ned(arr[:, 1], arr[:, 0])
-        rings.append(np.stack([ned[:, 1], ned[:, 0]], axis=1))
-    return rings
 
 
 def load_geojson(path: str | os.PathLike) -> dict:
@@ -328,41 +471,160 @@ def first_area_feature(doc: dict, source: str) -> tuple[str, Any, dict]:
                     "with a 'radius_m' property.")
 
 
-def read_landing_area(path: str | os.PathLike, frame: LocalFrame
-                      ) -> CircleArea | PolygonArea:
-    """Read a landing area from GeoJSON (RFC 7946, [lon, lat] order) into ``frame``.
+def _project_rings(polys_deg: list, frame: LocalFrame) -> Any:
+    from shapely.geometry import MultiPolygon, Polygon
 
-    Accepted: a Polygon or MultiPolygon (geometry, Feature or the first such Feature of a
-    FeatureCollection), or a Point Feature with a ``radius_m`` property (a circle).
+    polys = []
+    for poly in polys_deg:
+        rings = []
+        for ring in poly:
+            a = np.asarray([pt[:2] for pt in ring], float)
+            ned = frame.to_ned(a[:, 1], a[:, 0])
+            rings.append(np.stack([ned[:, 1], ned[:, 0]], axis=1))      # x = east, y = north
+        polys.append(Polygon(rings[0], rings[1:]))
+    return MultiPolygon(polys) if len(polys) > 1 else polys[0]
+
+
+def _ring_positions(kind: str, coords: Any, source: str) -> list:
+    polys_deg = [coords] if kind == "Polygon" else list(coords)
+    for poly in polys_deg:
+        for ring in poly:
+            arr = np.asarray([pt[:2] for pt in ring], float)
+            if arr.ndim != 2 or arr.shape[0] < 4:
+                raise ReadError(f"Landing area {source!r}: a polygon ring needs >= 4 "
+                                "[lon, lat] positions (closed).")
+            _check_geodetic(source, arr[:, 1], arr[:, 0])
+    return polys_deg
+
+
+def _check_geodetic(source: str, latitude_deg: ArrayLike, longitude_deg: ArrayLike) -> None:
+    """Refuse positions outside latitude [-90, 90] deg / longitude [-180, 360] deg or NaN.
+
+    Parameters
+    ----------
+    source : str
+        What is checked, for the message.
+    latitude_deg, longitude_deg : array_like
+        Positions [deg].
+
+    Raises
+    ------
+    ReadError
+        Naming the first bad position (a swapped [lat, lon] pair shows as a latitude
+        beyond 90 deg only for longitudes beyond 90 deg; GeoJSON order is [lon, lat]).
+    """
+    lat = np.atleast_1d(np.asarray(latitude_deg, float))
+    lon = np.atleast_1d(np.asarray(longitude_deg, float))
+    bad = ~(np.isfinite(lat) & np.isfinite(lon) & (np.abs(lat) <= 90.0)
+            & (lon >= -180.0) & (lon <= 360.0))
+    if np.any(bad):
+        k = int(np.flatnonzero(bad)[0])
+        raise ReadError(f"Landing area {source!r}: position [lon, lat] = [{lon[k]}, {lat[k]}] "
+                        "deg is outside longitude [-180, 360] / latitude [-90, 90] deg "
+                        "(GeoJSON order is [lon, lat]).")
+
+
+def read_landing_area(path: str | os.PathLike, frame: LocalFrame | None = None, *,
+                      ground_altitude_m: float | None = None) -> CircleArea | PolygonArea:
+    """Read a landing area from GeoJSON (RFC 7946, [lon, lat] order): the one reader.
+
+    Accepted (:func:`first_area_feature`): a Polygon or MultiPolygon (holes allowed;
+    geometry, Feature or the first such Feature of a FeatureCollection), or a Point Feature
+    with a ``radius_m`` property (a circle). The ``name`` property (else the file's stem)
+    names the area.
 
     Parameters
     ----------
     path : path
         The GeoJSON file.
-    frame : LocalFrame
-        The release frame the [lon, lat] positions are projected into (north, east) [m].
+    frame : LocalFrame or None, default: None
+        The frame the positions are projected into (north, east) [m] (``parafsi predict``:
+        the release frame). None: the area's own ground frame (``parafsi watch``), with the
+        origin on the ground at the circle's centre or the polygon's centroid.
+    ground_altitude_m : float or None, default: None
+        Only with ``frame=None``: the ground altitude above mean sea level [m]; when None,
+        the feature's ``ground_altitude_m`` property.
 
     Raises
     ------
     ReadError
         The file is unreadable, not JSON, or holds no valid landing area.
+    ParameterError
+        The ground frame is asked for and the ground altitude is unknown.
     """
-    from shapely.geometry import MultiPolygon, Polygon
-
-    p = Path(path)
-    kind, coords, props = first_area_feature(load_geojson(p), str(p))
+    source = str(path)
+    kind, coords, props = first_area_feature(load_geojson(path), source)
+    name = str(props.get("name", Path(path).stem))
+    if frame is None:
+        if ground_altitude_m is None:
+            if "ground_altitude_m" not in props:
+                raise ParameterError(
+                    f"Landing area {source!r}: the ground altitude is unknown; give it with "
+                    "--ground-altitude (metres above mean sea level) or as the feature "
+                    "property 'ground_altitude_m'.")
+            ground_altitude_m = props["ground_altitude_m"]
+        ground_altitude_m = check_finite("read_landing_area", "ground_altitude_m",
+                                         ground_altitude_m, unit="m")
     try:
-        if kind == "Polygon":
-            rings = _polygon_rings(coords, frame, str(p))
-            return PolygonArea(geometry=Polygon(rings[0], rings[1:]))
-        if kind == "MultiPolygon":
-            polys = []
-            for poly in coords:
-                rings = _polygon_rings(poly, frame, str(p))
-                polys.append(Polygon(rings[0], rings[1:]))
-            return PolygonArea(geometry=MultiPolygon(polys))
-        lon, lat = coords[:2]
-        return CircleArea.from_geodetic(float(lat), float(lon), float(props["radius_m"]),
-                                        frame)
-    except (KeyError, TypeError, ValueError, ParameterError) as err:
-        raise ReadError(f"{p}: invalid {kind} landing area: {err}") from err
+        if kind == "Point":
+            lon, lat = (float(v) for v in coords[:2])
+            _check_geodetic(source, lat, lon)
+            radius = check_positive("read_landing_area", "radius_m", props["radius_m"],
+                                    unit="m")
+            if frame is not None:
+                return CircleArea.from_geodetic(lat, lon, radius, frame, name=name)
+            ground = LocalFrame.on_ground(lat0_rad=math.radians(lat), lon0_rad=math.radians(lon),
+                                          ground_altitude_m=ground_altitude_m)
+            return CircleArea(center_ne_m=(0.0, 0.0), radius_m=radius, frame=ground, name=name)
+        polys_deg = _ring_positions(kind, coords, source)
+        if frame is not None:
+            return PolygonArea(geometry=_project_rings(polys_deg, frame), frame=frame,
+                               name=name)
+        pts = np.array([pt[:2] for poly in polys_deg for ring in poly for pt in ring], float)
+        lon0, lat0 = pts[:, 0].mean(), pts[:, 1].mean()
+        frame0 = LocalFrame.on_ground(lat0_rad=math.radians(lat0), lon0_rad=math.radians(lon0),
+                                      ground_altitude_m=ground_altitude_m)
+        first = PolygonArea(geometry=_project_rings(polys_deg, frame0), name=name)
+        cn, ce = first.centre_ne_m                # re-centre the frame on the true centroid
+        lat_c, lon_c, _ = frame0.from_ground_ned(cn, ce, 0.0)
+        ground = LocalFrame.on_ground(lat0_rad=float(lat_c), lon0_rad=float(lon_c),
+                                      ground_altitude_m=ground_altitude_m)
+        return PolygonArea(geometry=_project_rings(polys_deg, ground), frame=ground, name=name)
+    except ReadError:
+        raise
+    except (KeyError, TypeError, ValueError, IndexError, ParameterError) as err:
+        raise ReadError(f"Landing area {source!r}: invalid {kind} ({err}).") from err
+
+
+def parse_area_circle(text: str, *, ground_altitude_m: float) -> CircleArea:
+    """``LAT,LON,RADIUS_M`` (degrees, degrees, metres) into a circle in its own ground frame.
+
+    Parameters
+    ----------
+    text : str
+        The ``--area-circle`` value: latitude [deg] in [-90, 90], longitude [deg] in
+        [-180, 360] and a positive radius [m], separated by commas.
+    ground_altitude_m : float
+        Ground altitude of the area above mean sea level [m]; the frame's origin height.
+
+    Returns
+    -------
+    CircleArea
+        Centred on its frame's origin, named ``"circle r=<radius> m"``.
+    """
+    parts = [p.strip() for p in text.split(",")]
+    if len(parts) != 3:
+        raise ParameterError(f"--area-circle must be LAT,LON,RADIUS_M (degrees, degrees, "
+                             f"metres). Got {text!r}.")
+    try:
+        lat, lon, radius = (float(p) for p in parts)
+    except ValueError as err:
+        raise ParameterError(f"--area-circle {text!r}: {err}.") from err
+    check_interval("--area-circle", "latitude", lat, low=-90.0, high=90.0, unit="deg")
+    check_interval("--area-circle", "longitude", lon, low=-180.0, high=360.0, unit="deg")
+    check_positive("--area-circle", "radius", radius, unit="m")
+    check_finite("--area-circle", "ground altitude", ground_altitude_m, unit="m")
+    frame = LocalFrame.on_ground(lat0_rad=math.radians(lat), lon0_rad=math.radians(lon),
+                                 ground_altitude_m=ground_altitude_m)
+    return CircleArea(center_ne_m=(0.0, 0.0), radius_m=radius, frame=frame,
+                      name=f"circle r={radius:g} m")

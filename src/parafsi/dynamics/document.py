@@ -69,7 +69,8 @@ def prediction_document(*, case_id: str, model: str, release: Any, result: Any,
                        "mean_time_s": float(np.mean(pred.times_s)),
                        "impacts_ne_m": np.round(pred.impacts_ne_m, 4).tolist()},
         "decision": None if decision is None else {
-            "go": decision.go, "fraction": decision.fraction, "threshold": decision.threshold,
+            "go": decision.go, "code": decision.code, "fraction": decision.fraction,
+            "threshold": decision.threshold,
             "distance_m": decision.distance_m, "reason": decision.reason,
             "area": "circle" if isinstance(area, CircleArea) else "polygon"},
     }

@@ -1,11 +1,24 @@
-"""Local tangent plane (NED) <-> WGS-84 latitude/longitude, exact through ECEF.
+"""The one local frame of parafsi: tangent plane (NED) <-> WGS-84, exact through ECEF.
 
 At the few-hundred-metre scale of a drop the flat tangent plane is exact to millimetres; the
 conversion here is nevertheless the full ellipsoidal one (no small-angle approximation).
+
+Two views of the same :class:`LocalFrame`:
+
+* the descent model's (:meth:`LocalFrame.to_ned`, :meth:`LocalFrame.to_geodetic`): degrees,
+  heights above the origin, *down* along the tangent plane's normal;
+* the ground station's (:meth:`LocalFrame.on_ground`, :meth:`LocalFrame.to_ground_ned`,
+  :meth:`LocalFrame.from_ground_ned`): the origin on the landing area's ground, radians,
+  altitudes above mean sea level, and *down* = minus the height above that ground (flat
+  ground), so a payload 146 m above the drop zone has ``down = -146`` wherever it is. North
+  and east are the exact tangent-plane ones; over the few kilometres of a balloon drop the
+  tangent plane and the flat ground differ by d^2/(2 R_earth) (8 cm at 1 km), far below GPS
+  noise.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,6 +67,10 @@ class LocalFrame:
         Geodetic origin [deg].
     height_m : float, default: 0.0
         Ellipsoidal height of the origin [m]; heights in the frame are above it (the ground).
+    geoid_separation_m : float, default: 0.0
+        Height of the geoid (mean sea level) above the WGS-84 ellipsoid at the origin [m]
+        (the GGA sentence's field 11); the origin's altitude above mean sea level is
+        ``height_m - geoid_separation_m`` (:attr:`ground_altitude_m`).
 
     Examples
     --------
@@ -66,6 +83,7 @@ class LocalFrame:
     latitude_deg: float
     longitude_deg: float
     height_m: float = 0.0
+    geoid_separation_m: float = 0.0
 
     def __post_init__(self) -> None:
         check_interval("LocalFrame", "latitude_deg", self.latitude_deg, low=-90.0, high=90.0,
@@ -73,6 +91,61 @@ class LocalFrame:
         check_interval("LocalFrame", "longitude_deg", self.longitude_deg, low=-180.0,
                        high=360.0, unit="deg")
         check_finite("LocalFrame", "height_m", self.height_m, unit="m")
+        check_finite("LocalFrame", "geoid_separation_m", self.geoid_separation_m, unit="m")
+
+    @classmethod
+    def on_ground(cls, *, lat0_rad: float, lon0_rad: float, ground_altitude_m: float,
+                  geoid_separation_m: float = 0.0) -> LocalFrame:
+        """The landing area's frame: origin on its ground, given in radians and MSL metres.
+
+        Parameters
+        ----------
+        lat0_rad, lon0_rad : float
+            Geodetic latitude and longitude of the origin [rad].
+        ground_altitude_m : float
+            Altitude of the ground at the origin above mean sea level [m]; in the ground
+            view ``down`` is minus the altitude above this level.
+        geoid_separation_m : float, default: 0.0
+            Height of the geoid above the WGS-84 ellipsoid at the site [m] (GGA field 11);
+            used only to place the tangent plane.
+
+        Returns
+        -------
+        LocalFrame
+
+        Examples
+        --------
+        >>> import math
+        >>> f = LocalFrame.on_ground(lat0_rad=math.radians(40.0), lon0_rad=math.radians(116.0),
+        ...                          ground_altitude_m=50.0)
+        >>> n, e, d = f.to_ground_ned(math.radians(40.001), math.radians(116.0), 196.0)
+        >>> round(float(n), 2), abs(round(float(e), 2)), round(float(d), 2)
+        (111.04, 0.0, -146.0)
+        """
+        check_interval("LocalFrame", "lat0_rad", lat0_rad, low=-math.pi / 2, high=math.pi / 2,
+                       unit="rad")
+        check_interval("LocalFrame", "lon0_rad", lon0_rad, low=-math.pi, high=2 * math.pi,
+                       unit="rad")
+        check_finite("LocalFrame", "ground_altitude_m", ground_altitude_m, unit="m")
+        check_finite("LocalFrame", "geoid_separation_m", geoid_separation_m, unit="m")
+        return cls(latitude_deg=math.degrees(lat0_rad), longitude_deg=math.degrees(lon0_rad),
+                   height_m=ground_altitude_m + geoid_separation_m,
+                   geoid_separation_m=geoid_separation_m)
+
+    @property
+    def lat0_rad(self) -> float:
+        """Latitude of the origin [rad]."""
+        return math.radians(self.latitude_deg)
+
+    @property
+    def lon0_rad(self) -> float:
+        """Longitude of the origin [rad]."""
+        return math.radians(self.longitude_deg)
+
+    @property
+    def ground_altitude_m(self) -> float:
+        """Altitude of the origin above mean sea level [m]."""
+        return self.height_m - self.geoid_separation_m
 
     def _rotation(self) -> NDArray[np.float64]:
         """Rows: north, east, down unit vectors in ECEF."""
@@ -102,3 +175,56 @@ class LocalFrame:
                                    np.radians(self.longitude_deg), self.height_m)
         lat, lon, _ = _ecef_to_geodetic(origin + ned @ self._rotation())
         return np.degrees(lat), np.degrees(lon)
+
+    def to_ground_ned(self, lat_rad: ArrayLike, lon_rad: ArrayLike, altitude_msl_m: ArrayLike
+                      ) -> tuple[NDArray, NDArray, NDArray]:
+        """Ground view: north, east [m] on the tangent plane and down = -(altitude - ground).
+
+        Parameters
+        ----------
+        lat_rad, lon_rad : array_like
+            Geodetic latitude and longitude [rad].
+        altitude_msl_m : array_like
+            Altitude above mean sea level [m] (GGA field 9).
+
+        Returns
+        -------
+        tuple of ndarray
+            ``(north_m, east_m, down_m)``.
+        """
+        height = np.asarray(altitude_msl_m, float) - self.ground_altitude_m
+        ned = self.to_ned(np.degrees(lat_rad), np.degrees(lon_rad), height)
+        return ned[..., 0], ned[..., 1], -height
+
+    def from_ground_ned(self, north_m: ArrayLike, east_m: ArrayLike, down_m: ArrayLike
+                        ) -> tuple[NDArray, NDArray, NDArray]:
+        """Inverse of :meth:`to_ground_ned`: latitude, longitude [rad] and altitude MSL [m].
+
+        ``to_ground_ned(*from_ground_ned(n, e, d))`` returns ``(n, e, d)`` to well below a
+        millimetre (a fixed-point correction of the tangent-plane point; the map is the
+        identity to within ~(distance / earth radius)).
+
+        Parameters
+        ----------
+        north_m, east_m : array_like
+            Position on the ground view's tangent plane [m].
+        down_m : array_like
+            Minus the height above the origin's ground [m].
+
+        Returns
+        -------
+        tuple of ndarray
+            ``(lat_rad, lon_rad, altitude_msl_m)``.
+        """
+        n, e, d = np.broadcast_arrays(*(np.asarray(a, float) for a in (north_m, east_m,
+                                                                        down_m)))
+        alt = self.ground_altitude_m - d
+        target = np.stack([n, e], axis=-1)
+        plane = target.copy()
+        lat = lon = np.zeros_like(n)
+        for _ in range(3):     # the error falls by ~(distance / earth radius) per pass
+            lat_deg, lon_deg = self.to_geodetic(plane[..., 0], plane[..., 1], d)
+            lat, lon = np.radians(lat_deg), np.radians(lon_deg)
+            n2, e2, _ = self.to_ground_ned(lat, lon, alt)
+            plane = plane + target - np.stack([n2, e2], axis=-1)
+        return lat, lon, alt

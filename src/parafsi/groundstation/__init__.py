@@ -9,24 +9,24 @@ NO-GO from the fraction of the circle inside the landing area (80 %, with confir
 hysteresis). Faults (garbage, bad checksums, stale fixes, lost wind, NaN, predictor
 errors) never stop it and never give GO. Every input line and every decision is logged.
 
-The descent model lives in :mod:`parafsi.dynamics`; this package consumes only its public
-API (:mod:`parafsi.groundstation.dynamics_adapter`) and brings a closed-form
-:class:`AnalyticPredictor` for tests and as a fast baseline.
+The model of the world is :mod:`parafsi.dynamics`'s: the frame (:class:`LocalFrame`), the
+wind (:class:`WindProfile` and its file reader), the landing areas and their overlap
+(:class:`CircleArea`, :class:`PolygonArea`, :func:`read_landing_area`) and the GO rule for
+one prediction (:func:`parafsi.dynamics.decide_release`); they are re-exported here. This
+package adds only what is live: sources, fix decoding, the estimator, wind files re-read on
+change and layer streams, and the stream rules of the decision (confirmation, hysteresis,
+trend, faults, staleness). The descent model is reached through
+:mod:`parafsi.groundstation.dynamics_adapter`; a closed-form :class:`AnalyticPredictor`
+serves the tests and is a fast baseline.
 """
 
 from __future__ import annotations
 
-from .area import (
-    CircleArea,
-    PolygonArea,
-    circle_circle_overlap,
-    parse_area_circle,
-    read_area_geojson,
-)
+from ..dynamics.decision import CircleArea, PolygonArea, parse_area_circle, read_landing_area
+from ..dynamics.geodesy import LocalFrame
 from .decision import DECISION_CODES, Decision, DecisionSettings, ReleaseDecider
 from .estimator import EstimatorSettings, FixVerdict, ReleaseStateEstimator
 from .fixes import LINE_STATUSES, DecodedLine, GpsDecoder, GpsFix
-from .geodesy import LocalFrame
 from .loop import WatchLoop, WatchSettings, WatchSummary, run_watch
 from .nmea import GgaSentence, NmeaError, RmcSentence, format_gga, format_rmc, parse_sentence
 from .predictor import (
@@ -71,13 +71,12 @@ __all__ = [
     "WindFileSource",
     "WindLayer",
     "WindProfile",
-    "circle_circle_overlap",
     "format_gga",
     "format_rmc",
     "parse_area_circle",
     "parse_sentence",
     "parse_source",
     "radius_at_probability",
-    "read_area_geojson",
+    "read_landing_area",
     "run_watch",
 ]

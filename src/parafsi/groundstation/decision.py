@@ -1,10 +1,14 @@
-"""GO / NO-GO from the overlap, with confirmation, hysteresis and a trend check.
+"""GO / NO-GO of a stream of predictions: confirmation, hysteresis and a trend check.
 
-Rules, in order (every NO-GO carries its reason and a machine-readable ``code``):
+The GO rule for *one* prediction is :func:`parafsi.dynamics.decide_release` (the overlap
+fraction of the predicted circle with the landing area against the threshold, the same rule
+``parafsi predict`` decides with); :class:`ReleaseDecider` composes it with what only a
+stream has. Rules, in order (every NO-GO carries its reason and a machine-readable ``code``):
 
 1. Any fault (no or stale fix, no velocity, no or incomplete wind, NaN, predictor failure)
    is NO-GO and clears the confirmation count. Faults are decided by the loop and passed in.
-2. *Raw* criterion: overlap ``f >= go_threshold`` (0.8, the seed paper's 80 %).
+2. *Raw* criterion: the single-prediction rule, overlap ``f >= go_threshold`` (0.8, the seed
+   paper's 80 %; :func:`parafsi.dynamics.decision.meets_threshold`).
 3. Entering GO needs the raw criterion on ``confirm_count`` consecutive fixes (timer
    re-evaluations between fixes do not count) and a trend that is not receding (the circle
    is not simultaneously losing overlap and moving away from the area centre):
@@ -17,8 +21,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
-from .._validation import check_integer, check_interval, check_nonnegative
+from .._validation import check_integer, check_interval, check_nonnegative, check_positive
+from ..dynamics.decision import ReleaseDecision, decide_release, meets_threshold
+from ..dynamics.wind import MAX_EXTRAPOLATION_M, MAX_LEVEL_GAP_M
 
 __all__ = ["DECISION_CODES", "Decision", "DecisionSettings", "ReleaseDecider"]
 
@@ -27,7 +34,7 @@ DECISION_CODES = (
     "go", "go_held", "confirming", "receding", "overlap_low",
     "no_fix", "stale_fix", "no_velocity", "invalid_fix", "poor_fix", "outlier",
     "out_of_order", "no_wind", "wind_lost", "wind_unreadable", "wind_expired",
-    "wind_coverage", "below_ground", "not_finite", "prediction_failed", "skipped",
+    "wind_coverage", "wind_gap", "below_ground", "not_finite", "prediction_failed", "skipped",
     "internal_error",
 )
 
@@ -52,7 +59,11 @@ class DecisionSettings:
         tolerated, two are not.
     max_wind_extrapolation_m : float, default: 50.0
         How far the release may be above the highest wind level (whose value is held above
-        it) before the profile counts as incomplete [m].
+        it) before the profile counts as incomplete [m]
+        (:data:`parafsi.dynamics.wind.MAX_EXTRAPOLATION_M`).
+    max_wind_gap_m : float, default: 500.0
+        Largest gap between the wind levels that bracket the release height [m]
+        (:data:`parafsi.dynamics.wind.MAX_LEVEL_GAP_M`); wider: NO-GO ``wind_gap``.
     """
 
     go_threshold: float = 0.8
@@ -60,7 +71,8 @@ class DecisionSettings:
     confirm_count: int = 2
     check_trend: bool = True
     stale_after_s: float = 2.5
-    max_wind_extrapolation_m: float = 50.0
+    max_wind_extrapolation_m: float = MAX_EXTRAPOLATION_M
+    max_wind_gap_m: float = MAX_LEVEL_GAP_M
 
     def __post_init__(self) -> None:
         check_interval("DecisionSettings", "go_threshold", self.go_threshold, low=0.0,
@@ -71,6 +83,7 @@ class DecisionSettings:
         check_nonnegative("DecisionSettings", "stale_after_s", self.stale_after_s, unit="s")
         check_nonnegative("DecisionSettings", "max_wind_extrapolation_m",
                           self.max_wind_extrapolation_m, unit="m")
+        check_positive("DecisionSettings", "max_wind_gap_m", self.max_wind_gap_m, unit="m")
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -134,6 +147,29 @@ class ReleaseDecider:
         self._prev = None
         return Decision(go=False, code=code, reason=reason)
 
+    def decide(self, prediction: Any, area: Any, *, new_fix: bool = True
+               ) -> tuple[Decision, ReleaseDecision]:
+        """The single-prediction rule (:func:`parafsi.dynamics.decide_release`) composed
+        with the stream rules of :meth:`evaluate`.
+
+        Parameters
+        ----------
+        prediction : Prediction
+            Anything with ``mean_ne_m``, ``radius_m`` and ``probability``, in the area's
+            frame.
+        area : CircleArea or PolygonArea
+            The landing area.
+        new_fix : bool, default: True
+            False for a timer re-evaluation (see :meth:`evaluate`).
+
+        Returns
+        -------
+        tuple
+            ``(Decision, ReleaseDecision)``: the stream's decision and the single one.
+        """
+        single = decide_release(prediction, area, threshold=self.settings.go_threshold)
+        return self.evaluate(single.fraction, single.distance_m, new_fix=new_fix), single
+
     def evaluate(self, overlap: float, distance_m: float, *, new_fix: bool = True
                  ) -> Decision:
         """Decide from the overlap [-] and the circle centre's distance to the area
@@ -148,10 +184,10 @@ class ReleaseDecider:
             return self.fault("not_finite", f"overlap {overlap} or distance {distance_m} m "
                                             "is not finite")
         prev, self._prev = self._prev, (overlap, distance_m)
-        raw = overlap >= s.go_threshold
+        raw = meets_threshold(overlap, s.go_threshold)
         pct = f"overlap {100 * overlap:.1f} %"
         if self._go:
-            if overlap >= s.go_threshold - s.hysteresis:
+            if meets_threshold(overlap, s.go_threshold - s.hysteresis):
                 self._streak += 1
                 if raw:
                     return Decision(go=True, code="go", raw_go=True,

@@ -19,9 +19,9 @@ from typing import Any
 import numpy as np
 
 from .._validation import check_integer
-from .geodesy import LocalFrame
+from ..dynamics.geodesy import LocalFrame
+from ..dynamics.wind import WindProfile
 from .predictor import Prediction, ReleaseState
-from .wind import WindProfile
 
 __all__ = ["DEFAULT_WATCH_SAMPLES", "MonteCarloPredictor"]
 
@@ -106,11 +106,11 @@ class MonteCarloPredictor:
         """Monte Carlo prediction from ``release`` in ``wind`` (the loop's interface)."""
         from ..dynamics.montecarlo import monte_carlo
 
-        pred = monte_carlo(self._release(release), wind.to_dynamics(), self.table,
+        pred = monte_carlo(self._release(release), wind, self.table,
                            self.system, self.uncertainty, atmosphere=self.atmosphere,
                            model=self.model, settings=self.settings, nominal=False)
         if self.frame is not None:
-            n, e, _ = self.frame.to_ned(math.radians(pred.latitude_deg),
+            n, e, _ = self.frame.to_ground_ned(math.radians(pred.latitude_deg),
                                         math.radians(pred.longitude_deg),
                                         self.frame.ground_altitude_m)
             north, east = float(n), float(e)
@@ -134,7 +134,7 @@ class MonteCarloPredictor:
                              v_north_m_s=0.0, v_east_m_s=0.0, v_down_m_s=0.0,
                              lat_rad=math.radians(45.0), lon_rad=0.0, altitude_msl_m=100.0,
                              fix_time_s=0.0, extrapolation_s=0.0, fixes_used=2)
-        calm = WindProfile(altitude_m=(10.0,), north_m_s=(0.0,), east_m_s=(0.0,))
-        monte_carlo(self._release(state), calm.to_dynamics(), self.table, self.system,
+        calm = WindProfile.calm()
+        monte_carlo(self._release(state), calm, self.table, self.system,
                     self.uncertainty, atmosphere=self.atmosphere, model=self.model,
                     settings=replace(self.settings, n_samples=2), nominal=False)

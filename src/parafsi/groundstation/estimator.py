@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import check_integer, check_nonnegative, check_positive
+from ..dynamics.geodesy import LocalFrame
 from .fixes import GpsFix
-from .geodesy import LocalFrame
 from .predictor import ReleaseState
 
 __all__ = ["EstimatorSettings", "FixVerdict", "ReleaseStateEstimator"]
@@ -142,7 +142,7 @@ class ReleaseStateEstimator:
     def add(self, fix: GpsFix, arrival_s: float) -> FixVerdict:
         """Offer a fix that arrived at station time ``arrival_s`` [s]."""
         s = self.settings
-        n, e, d = self.frame.to_ned(fix.lat_rad, fix.lon_rad, fix.altitude_msl_m)
+        n, e, d = self.frame.to_ground_ned(fix.lat_rad, fix.lon_rad, fix.altitude_msl_m)
         ned = (float(n), float(e), float(d))
         if not all(math.isfinite(v) for v in ned):
             return FixVerdict(code="poor_fix", message="fix position is not finite")
@@ -206,7 +206,7 @@ class ReleaseStateEstimator:
         s = self.settings
         horizon = max(0.0, now_s - last.arrival_s) + s.gps_latency_s + s.release_latency_s
         n, e, d = (last.ned[i] + v[i] * horizon for i in range(3))
-        lat, lon, alt = self.frame.to_geodetic(n, e, d)
+        lat, lon, alt = self.frame.from_ground_ned(n, e, d)
         state = ReleaseState(time_s=last.time_s + horizon, north_m=float(n), east_m=float(e),
                              down_m=float(d), v_north_m_s=float(v[0]),
                              v_east_m_s=float(v[1]), v_down_m_s=float(v[2]),

@@ -33,9 +33,9 @@ from .. import __version__
 from .._exceptions import ParameterError
 from .._io import atomic_write_json
 from .._validation import check_integer, check_nonnegative, check_positive
+from ..dynamics.decision import CircleArea, PolygonArea
 from ._clock import ReplayClock, WallClock, drain
 from ._timefmt import format_time
-from .area import CircleArea, PolygonArea
 from .decision import Decision, DecisionSettings, ReleaseDecider
 from .estimator import EstimatorSettings, ReleaseStateEstimator
 from .fixes import GpsDecoder
@@ -604,13 +604,11 @@ class WatchLoop:
         if state.height_agl_m <= 0.0:
             return dec.fault("below_ground", f"release height {state.height_agl_m:.1f} m is "
                                              "not above the landing area"), state, None, None
-        top = poll.profile.top_m
-        margin = self.settings.decision.max_wind_extrapolation_m
-        if state.height_agl_m > top + margin:
-            return dec.fault("wind_coverage",
-                             f"release height {state.height_agl_m:.0f} m is more than "
-                             f"{margin:g} m above the highest wind level ({top:g} m)"), \
-                state, None, None
+        ds = self.settings.decision
+        cover = poll.profile.coverage(state.height_agl_m, max_gap_m=ds.max_wind_gap_m,
+                                      max_extrapolation_m=ds.max_wind_extrapolation_m)
+        if not cover.ok:
+            return dec.fault(cover.code, cover.reason), state, None, None
         try:
             pred = self.predictor.predict(state, poll.profile)
         except Exception as err:
@@ -618,11 +616,8 @@ class WatchLoop:
             return dec.fault("prediction_failed", f"predictor failed: {err}"), state, None, None
         if not pred.is_finite():
             return dec.fault("not_finite", "prediction is not finite"), state, pred, None
-        overlap = self.area.overlap(pred.north_m, pred.east_m, pred.radius_m)
-        cn, ce = self.area.centre_ne_m
-        decision = dec.evaluate(overlap, math.hypot(pred.north_m - cn, pred.east_m - ce),
-                                new_fix=ev is not None)
-        return decision, state, pred, overlap
+        decision, single = dec.decide(pred, self.area, new_fix=ev is not None)
+        return decision, state, pred, single.fraction
 
     def _evaluate_and_emit(self, trigger: str, now: float, ev: _FixEvent | None) -> None:
         try:
@@ -650,7 +645,7 @@ class WatchLoop:
             "overlap": _num(overlap, 4), "raw_go": decision.raw_go,
         }
         if pred is not None:
-            lat, lon, _ = frame.to_geodetic(pred.north_m, pred.east_m, 0.0)
+            lat, lon, _ = frame.from_ground_ned(pred.north_m, pred.east_m, 0.0)
             rec.update({
                 "impact_lat_deg": _deg(float(lat)), "impact_lon_deg": _deg(float(lon)),
                 "impact_north_m": _num(pred.north_m, 2), "impact_east_m": _num(pred.east_m, 2),
@@ -703,9 +698,9 @@ class WatchLoop:
             if self._first_go is None:
                 self._first_go = rec["time_s"]
         if self._view is not None:
-            rings = self.area.boundary_ne_m()
-            rings = rings if isinstance(rings, list) else [rings]
-            self._view.submit(ViewSnapshot(area_rings=rings, area_centre=self.area.centre_ne_m,
+            rings = self.area.outlines_ne_m()
+            centre = tuple(float(c) for c in self.area.centre_ne_m)
+            self._view.submit(ViewSnapshot(area_rings=rings, area_centre=centre,
                                            track=list(self._track), record=rec))
         if self._on_decision is not None:
             self._on_decision(rec)

@@ -21,7 +21,7 @@ from scipy.optimize import brentq
 from .._exceptions import ParameterError, SimulationError
 from .._validation import check_interval, check_nonnegative, check_positive
 from ..constants import GAS_CONSTANT_AIR_J_KG_K, STANDARD_GRAVITY_M_S2
-from .wind import WindProfile
+from ..dynamics.wind import WindProfile
 
 __all__ = [
     "AnalyticPredictor",
@@ -113,6 +113,12 @@ class Prediction:
     fall_time_s: float
     samples: int
     predictor: str
+
+    @property
+    def mean_ne_m(self) -> tuple[float, float]:
+        """The mean impact (north, east) [m] (what :func:`parafsi.dynamics.decide_release`
+        reads)."""
+        return (self.north_m, self.east_m)
 
     def is_finite(self) -> bool:
         """Every number finite and the radius >= 0."""
@@ -222,7 +228,7 @@ class AnalyticPredictor:
 
     Examples
     --------
-    >>> from parafsi.groundstation.wind import WindProfile
+    >>> from parafsi.dynamics import WindProfile
     >>> wind = WindProfile(altitude_m=(0.0, 500.0), north_m_s=(0.0, 0.0),
     ...                    east_m_s=(4.0, 4.0))
     >>> p = AnalyticPredictor(descent_rate_m_s=20.0)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import check_nonnegative, check_positive
-from .geodesy import LocalFrame
+from ..dynamics.geodesy import LocalFrame
 from .nmea import format_gga, format_rmc
 from .wind import WindProfile
 
@@ -95,13 +95,13 @@ def balloon_track(*, frame: LocalFrame, wind: WindProfile, start_time_s: float,
     sub = 10
     for i in range(n):
         hi = height_m + climb_rate_m_s * (t[i] - start_time_s)
-        vn, ve = wind.velocity_at(hi)
+        vn, ve = wind.velocity(hi)
         vel[i] = (float(vn), float(ve))
         if i + 1 < n:
             p = pos[i].copy()
             for k in range(sub):
                 hm = hi + climb_rate_m_s * (k + 0.5) * dt / sub
-                mn, me = wind.velocity_at(hm)
+                mn, me = wind.velocity(hm)
                 p += np.array([float(mn), float(me)]) * dt / sub
             pos[i + 1] = p
     heights = height_m + climb_rate_m_s * (t - start_time_s)
@@ -147,7 +147,7 @@ def nmea_log_lines(track: BalloonTrack, *, gaps: Sequence[tuple[float, float]] =
             track.north_m[i]
         e = track.east_m[i] + rng.normal(0.0, position_noise_m) if position_noise_m else \
             track.east_m[i]
-        lat, lon, alt = f.to_geodetic(n, e, -track.height_m[i])
+        lat, lon, alt = f.from_ground_ned(n, e, -track.height_m[i])
         utc = _dt.datetime.fromtimestamp(float(t), tz=_dt.UTC)
         tod = utc.hour * 3600 + utc.minute * 60 + utc.second + utc.microsecond * 1e-6
         speed = math.hypot(track.v_north_m_s[i], track.v_east_m_s[i])

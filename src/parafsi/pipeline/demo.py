@@ -394,7 +394,8 @@ def _predict_stage(cfg, table_dir: Path, settings: DemoSettings, wind_csv: Path,
         pred = monte_carlo(release, wind, table, system, Uncertainty.from_case(cfg),
                            atmosphere=atmosphere, model=d.model, settings=mc, nominal=False)
         area = read_landing_area(area_path, pred.frame)
-        decision = decide_release(pred, area, threshold=d.go_threshold)
+        decision = decide_release(pred, area, threshold=d.go_threshold, wind=wind,
+                                  release_height_m=release.height_m)
         rings = ([area.outline_ne_m()] if isinstance(area, CircleArea)
                  else list(area.outlines_ne_m()))
         imp = nominal.impact
