@@ -318,6 +318,65 @@ _SOURCES: dict[type, Callable[[Any], AeroData]] = {
 }
 
 
+# ------------------------------------------------------------------------------------------
+# AeroTable -> AeroData (the dynamics reads tables only through parafsi.surrogate.AeroTable)
+
+#: Samples of the table's interpolation on [0, pi] before the kernels' resampling.
+_N_SAMPLE = 361
+
+
+def _from_aero_table(table: Any) -> AeroData:
+    """Convert a :class:`parafsi.surrogate.AeroTable` to the kernels' AeroData.
+
+    The static coefficients are sampled with the table's own (PCHIP) interpolation, without
+    extrapolation warnings: beyond the sampled range the table's fitted extrapolation and its
+    grown sigma are used as the table defines them, and beyond the grid its end values.
+
+    ``includes_munk_moment`` is read from the provenance key of that name when present; by
+    default tables of FSI/solver runs (source embedded, lsdyna, mixed) contain it and
+    synthetic tables do not.
+    """
+    alpha = np.linspace(0.0, math.pi, _N_SAMPLE)
+    static = table.static
+    if "dynamic_pressure_pa" in static.columns:
+        qs = np.unique(static["dynamic_pressure_pa"].to_numpy(float))
+    else:
+        qs = None
+    cols: dict[str, np.ndarray] = {}
+    for name in ("c_t", "c_n", "c_m", "c_t_sigma", "c_n_sigma", "c_m_sigma"):
+        fn = getattr(table, name)
+        if qs is None:
+            cols[name] = np.asarray(fn(alpha, warn=False), float)
+        else:
+            cols[name] = np.stack([np.asarray(fn(alpha, np.full_like(alpha, q), warn=False),
+                                              float) for q in qs])
+    op = table.opening
+    tau = op["t_over_t_fill"].to_numpy(float)
+    cx = table.opening_cx
+    prov = dict(table.provenance)
+    munk = bool(prov.get("includes_munk_moment", prov.get("source") != "synthetic"))
+    return AeroData.from_arrays(
+        alpha_rad=alpha, dynamic_pressure_pa=qs, t_over_t_fill=tau,
+        drag_area_ratio=op["drag_area_ratio"].to_numpy(float),
+        drag_area_ratio_sigma=op["drag_area_ratio_sigma"].to_numpy(float),
+        projected_area_ratio=op["projected_area_ratio"].to_numpy(float),
+        fill_constant=float(table.fill_constant),
+        fill_constant_sigma=float(table.fill_constant_sigma),
+        reference_area_m2=float(table.reference_area_m2),
+        reference_length_m=float(table.reference_length_m),
+        includes_munk_moment=munk,
+        cx=np.stack([cx["mass_ratio"].to_numpy(float), cx["cx"].to_numpy(float),
+                     cx["cx_sigma"].to_numpy(float)]),
+        source=f"AeroTable ({prov.get('source', '?')})", **cols)
+
+
+def _table_converter(source: Any) -> Callable[[Any], AeroData] | None:
+    """The converter for ``source`` when it is an AeroTable, else None."""
+    from ..surrogate import AeroTable  # only when a table is used: importing dynamics stays light
+
+    return _from_aero_table if isinstance(source, AeroTable) else None
+
+
 def register_aero_source(kind: type, converter: Callable[[Any], AeroData]) -> None:
     """Teach :func:`as_aero_data` a new source type.
 
@@ -349,9 +408,7 @@ def as_aero_data(source: Any) -> AeroData:
     for kind, conv in _SOURCES.items():
         if isinstance(source, kind):
             return conv(source)
-    from . import _table_adapter  # imports parafsi.surrogate only when a table is used
-
-    conv = _table_adapter.converter_for(source)
+    conv = _table_converter(source)
     if conv is not None:
         return conv(source)
     raise ParameterError(

@@ -21,7 +21,7 @@ import numpy as np
 
 from .._io import atomic_write_bytes
 from .fit import STATIC_OUTPUTS, FitResult
-from .report import source_label
+from .table import source_label
 
 __all__ = ["write_plots"]
 

@@ -8,38 +8,15 @@ from pathlib import Path
 
 from .._io import atomic_write_json, atomic_write_text
 from .fit import FitResult
+from .table import source_label
 
 __all__ = ["REPORT_JSON", "REPORT_TEXT", "report_text", "source_label", "write_fit"]
 
 REPORT_JSON = "fit_report.json"
 REPORT_TEXT = "fit_report.txt"
 PLOTS_DIR = "plots"
-_LABELS = {
-    "embedded": "EMBEDDED-MODEL runs (semi-empirical parafsi model, not LS-DYNA FSI)",
-    "mixed": "MIXED runs (LS-DYNA FSI and embedded-model runs pooled)",
-    "lsdyna": "LS-DYNA FSI runs",
-    "synthetic": "SYNTHETIC data",
-}
 _OUTPUT_UNITS = {"c_t": "-", "c_n": "-", "c_m": "-", "cx": "-", "fill_constant": "-",
                  "drag_area_ratio": "-", "projected_area_ratio": "-"}
-
-
-def source_label(source: str) -> str:
-    """Human text for a table's source, loud when the runs are not LS-DYNA FSI.
-
-    Parameters
-    ----------
-    source : str
-        Source of the runs behind a table: ``"lsdyna"``, ``"embedded"``, ``"mixed"`` or
-        ``"synthetic"`` (:data:`parafsi.surrogate.table.SOURCES`); any other text is
-        returned unchanged.
-
-    Returns
-    -------
-    str
-        The label used in report headers and plot titles.
-    """
-    return _LABELS.get(source, source)
 
 
 def _fmt(x: object, spec: str = ".4g") -> str:

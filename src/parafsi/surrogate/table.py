@@ -71,9 +71,11 @@ __all__ = [
     "HEADER_FILE",
     "SIGN_CONVENTIONS",
     "SOURCES",
+    "SOURCE_LABELS",
     "AeroTable",
     "AeroTableExtrapolationWarning",
     "StaticCoefficients",
+    "source_label",
 ]
 
 FORMAT = "parafsi-aerotable"
@@ -82,6 +84,32 @@ HEADER_FILE = "aero_table.json"
 FILES = {"static": "static.csv", "opening": "opening.csv", "cx": "opening_cx.csv"}
 #: Where the runs behind a table came from; ``mixed`` = both solvers.
 SOURCES = ("embedded", "lsdyna", "mixed", "synthetic")
+#: Report and plot label per source: loud when the runs are not LS-DYNA FSI.
+SOURCE_LABELS = {
+    "embedded": "EMBEDDED-MODEL runs (semi-empirical parafsi model, not LS-DYNA FSI)",
+    "mixed": "MIXED runs (LS-DYNA FSI and embedded-model runs pooled)",
+    "lsdyna": "LS-DYNA FSI runs",
+    "synthetic": "SYNTHETIC data",
+}
+
+def source_label(source: str) -> str:
+    """Human text for a table's source, loud when the runs are not LS-DYNA FSI.
+
+    Parameters
+    ----------
+    source : str
+        Source of the runs behind a table: ``"lsdyna"``, ``"embedded"``, ``"mixed"`` or
+        ``"synthetic"`` (:data:`parafsi.surrogate.table.SOURCES`); any other text is
+        returned unchanged.
+
+    Returns
+    -------
+    str
+        The label used in report headers and plot titles.
+    """
+    return SOURCE_LABELS.get(source, source)
+
+
 MOMENT_POINTS = ("confluence",)
 #: Tolerance on "inside the sampled range" [relative to the range's high end]: float noise
 #: from a CSV round trip must not flag a query made exactly at a sampled node.
