@@ -1,4 +1,4 @@
-"""Shared fixtures: the shared LS-DYNA fixtures folder, --runslow, a global-state guard."""
+"""Shared fixtures: real LS-DYNA files (tests/data first), --runslow, a global-state guard."""
 
 from __future__ import annotations
 
@@ -10,7 +10,11 @@ import numpy as np
 import pytest
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
-#: Real LS-DYNA result files from public projects, read in place (never copied here).
+#: Real LS-DYNA result files of BSD-3-Clause / MIT sources, copied with their licences
+#: (tests/data/lsdyna/README.md); every clone has them.
+LOCAL_FIXTURES = Path(__file__).resolve().parent / "data" / "lsdyna"
+#: The larger shared folder beside the repository: the files not copied (too large, or from
+#: a source without a licence), read in place when present.
 SHARED_FIXTURES = REPO_ROOT.parent / "shared" / "fixtures"
 
 
@@ -28,14 +32,26 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
             item.add_marker(skip_slow)
 
 
+class RealFiles:
+    """``real_files / "<owner>__<repo>/<path>"``: the file from tests/data/lsdyna, else from
+    the shared folder; a file in neither skips the test with the reason."""
+
+    def __init__(self, *roots: Path) -> None:
+        self.roots = roots
+
+    def __truediv__(self, relative: str) -> Path:
+        for root in self.roots:
+            if (root / relative).exists():
+                return root / relative
+        pytest.skip(f"real LS-DYNA file {relative!r} is not in tests/data/lsdyna (only "
+                    "BSD-3-Clause / MIT sources are copied there) and the shared fixtures "
+                    "folder ../shared/fixtures is absent or lacks it")
+
+
 @pytest.fixture(scope="session")
-def shared_fixtures() -> Path:
-    """The shared fixtures folder; tests using it skip with a reason when it is absent."""
-    if not SHARED_FIXTURES.is_dir():
-        pytest.skip("shared LS-DYNA fixtures folder not found at ../shared/fixtures "
-                    "(relative to the repository root); these tests read real result files "
-                    "from it")
-    return SHARED_FIXTURES
+def shared_fixtures() -> RealFiles:
+    """Real LS-DYNA result files: tests/data/lsdyna first, then ../shared/fixtures."""
+    return RealFiles(LOCAL_FIXTURES, SHARED_FIXTURES)
 
 
 def pytest_sessionstart(session: pytest.Session) -> None:

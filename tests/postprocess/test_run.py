@@ -246,6 +246,10 @@ def test_binout_refusals(tmp_path, shared_fixtures):
     real = read_binout(shared_fixtures / "ansys__example-data/result_files/binout/"
                                          "binout_glstat")
     assert real["glstat"].n_times == 251 and real["rwforc/forces"].n_times == 271
+
+
+def test_real_binout_secforc(shared_fixtures):
+    # a source without a licence: only in the shared fixtures folder
     secforc = read_binout(shared_fixtures / "scheckmate__test_fe_simulation/binout")["secforc"]
     assert secforc.n_times == 1000 and secforc.legend == {1: "Force"}
     assert secforc.channel("total_force").values.shape == (1000, 1)
