@@ -54,6 +54,8 @@ def _speed(text: str) -> float:
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     """Options of ``parafsi watch``."""
+    from ..dynamics.wind import MAX_EXTRAPOLATION_M, MAX_LEVEL_GAP_M
+
     io_ = parser.add_argument_group("inputs")
     io_.add_argument("--case", required=True, metavar="CASE.toml",
                      help="case file ([payload], [descent]; a [sweep] uses its finite-mass "
@@ -125,9 +127,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                      help="fixes of the last S seconds enter the velocity fit (default 4)")
     dec.add_argument("--max-hdop", type=float, default=5.0, metavar="H",
                      help="reject fixes with a larger HDOP (default 5)")
-    dec.add_argument("--max-wind-extrapolation", type=float, default=50.0, metavar="M",
-                     help="NO-GO when the release is more than M metres above the highest "
-                          "wind level (default 50)")
+    dec.add_argument("--max-wind-extrapolation", type=float, default=MAX_EXTRAPOLATION_M,
+                     metavar="M", help="NO-GO when the release is more than M metres above "
+                                       f"the highest wind level (default {MAX_EXTRAPOLATION_M:g})")
+    dec.add_argument("--max-wind-gap", type=float, default=MAX_LEVEL_GAP_M, metavar="M",
+                     help="NO-GO (wind_gap) when the wind levels around the release height are "
+                          f"more than M metres apart (default {MAX_LEVEL_GAP_M:g})")
     dec.add_argument("--wind-max-age", type=float, default=600.0, metavar="S",
                      help="streamed wind layers expire after S seconds (default 600)")
     dec.add_argument("--baud", type=int, default=9600,
@@ -170,7 +175,8 @@ def _settings(args: argparse.Namespace, cfg: Any) -> Any:
                                   confirm_count=args.confirm,
                                   check_trend=not args.no_trend_check,
                                   stale_after_s=args.stale_after,
-                                  max_wind_extrapolation_m=args.max_wind_extrapolation))
+                                  max_wind_extrapolation_m=args.max_wind_extrapolation,
+                                  max_wind_gap_m=args.max_wind_gap))
 
 
 def _print_line(line: str) -> None:

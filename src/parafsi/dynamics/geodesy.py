@@ -1,7 +1,9 @@
 """The one local frame of parafsi: tangent plane (NED) <-> WGS-84, exact through ECEF.
 
 At the few-hundred-metre scale of a drop the flat tangent plane is exact to millimetres; the
-conversion here is nevertheless the full ellipsoidal one (no small-angle approximation).
+conversion here is nevertheless the full ellipsoidal one (no small-angle approximation),
+done by pymap3d (``geodetic2ned`` / ``ned2geodetic`` on the WGS-84 ellipsoid), which the
+tests check against an independent ECEF formulation to 1e-6 m over 10 km.
 
 Two views of the same :class:`LocalFrame`:
 
@@ -22,6 +24,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import pymap3d
 from numpy.typing import ArrayLike, NDArray
 
 from .._validation import check_finite, check_interval
@@ -32,29 +35,8 @@ __all__ = ["WGS84_A_M", "WGS84_F", "LocalFrame"]
 WGS84_A_M = 6378137.0
 #: WGS-84 flattening [-] (NIMA TR8350.2).
 WGS84_F = 1.0 / 298.257223563
-_E2 = WGS84_F * (2.0 - WGS84_F)
-
-
-def _geodetic_to_ecef(lat_rad, lon_rad, h_m):
-    n = WGS84_A_M / np.sqrt(1.0 - _E2 * np.sin(lat_rad) ** 2)
-    x = (n + h_m) * np.cos(lat_rad) * np.cos(lon_rad)
-    y = (n + h_m) * np.cos(lat_rad) * np.sin(lon_rad)
-    z = (n * (1.0 - _E2) + h_m) * np.sin(lat_rad)
-    return np.stack([x, y, z], axis=-1)
-
-
-def _ecef_to_geodetic(xyz):
-    x, y, z = xyz[..., 0], xyz[..., 1], xyz[..., 2]
-    lon = np.arctan2(y, x)
-    p = np.hypot(x, y)
-    lat = np.arctan2(z, p * (1.0 - _E2))
-    for _ in range(6):   # fixed-point iteration; converges to 1e-15 rad in 4-5 passes
-        n = WGS84_A_M / np.sqrt(1.0 - _E2 * np.sin(lat) ** 2)
-        h = p / np.cos(lat) - n
-        lat = np.arctan2(z, p * (1.0 - _E2 * n / (n + h)))
-    n = WGS84_A_M / np.sqrt(1.0 - _E2 * np.sin(lat) ** 2)
-    h = p / np.cos(lat) - n
-    return lat, lon, h
+_WGS84 = pymap3d.Ellipsoid(semimajor_axis=WGS84_A_M,
+                           semiminor_axis=WGS84_A_M * (1.0 - WGS84_F), name="WGS-84")
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -147,34 +129,49 @@ class LocalFrame:
         """Altitude of the origin above mean sea level [m]."""
         return self.height_m - self.geoid_separation_m
 
-    def _rotation(self) -> NDArray[np.float64]:
-        """Rows: north, east, down unit vectors in ECEF."""
-        lat, lon = np.radians(self.latitude_deg), np.radians(self.longitude_deg)
-        sl, cl, so, co = np.sin(lat), np.cos(lat), np.sin(lon), np.cos(lon)
-        return np.array([[-sl * co, -sl * so, cl], [-so, co, 0.0], [-cl * co, -cl * so, -sl]])
-
     def to_ned(self, latitude_deg: ArrayLike, longitude_deg: ArrayLike,
                height_m: ArrayLike = 0.0) -> NDArray[np.float64]:
-        """NED coordinates [m] of geodetic points (heights above the origin's height)."""
-        lat = np.radians(np.asarray(latitude_deg, float))
-        lon = np.radians(np.asarray(longitude_deg, float))
-        h = np.asarray(height_m, float) + self.height_m
-        lat, lon, h = np.broadcast_arrays(lat, lon, h)
-        origin = _geodetic_to_ecef(np.radians(self.latitude_deg),
-                                   np.radians(self.longitude_deg), self.height_m)
-        d = _geodetic_to_ecef(lat, lon, h) - origin
-        return d @ self._rotation().T
+        """NED coordinates [m] of geodetic points (heights above the origin's height).
+
+        Parameters
+        ----------
+        latitude_deg, longitude_deg : array_like
+            Geodetic positions [deg].
+        height_m : array_like, default: 0.0
+            Heights above the origin's ellipsoidal height [m].
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+        """
+        lat, lon, h = np.broadcast_arrays(np.asarray(latitude_deg, float),
+                                          np.asarray(longitude_deg, float),
+                                          np.asarray(height_m, float) + self.height_m)
+        n, e, d = pymap3d.geodetic2ned(lat, lon, h, self.latitude_deg, self.longitude_deg,
+                                       self.height_m, ell=_WGS84, deg=True)
+        return np.stack(np.broadcast_arrays(n, e, d), axis=-1).astype(float)
 
     def to_geodetic(self, north_m: ArrayLike, east_m: ArrayLike, down_m: ArrayLike = 0.0
                     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Latitude and longitude [deg] of NED points (the height is dropped)."""
-        ned = np.stack(np.broadcast_arrays(np.asarray(north_m, float),
-                                           np.asarray(east_m, float),
-                                           np.asarray(down_m, float)), axis=-1)
-        origin = _geodetic_to_ecef(np.radians(self.latitude_deg),
-                                   np.radians(self.longitude_deg), self.height_m)
-        lat, lon, _ = _ecef_to_geodetic(origin + ned @ self._rotation())
-        return np.degrees(lat), np.degrees(lon)
+        """Latitude and longitude [deg] of NED points (the height is dropped).
+
+        Parameters
+        ----------
+        north_m, east_m : array_like
+            Position on the tangent plane [m].
+        down_m : array_like, default: 0.0
+            Along the plane's downward normal [m].
+
+        Returns
+        -------
+        tuple of ndarray
+            ``(latitude_deg, longitude_deg)``.
+        """
+        n, e, d = np.broadcast_arrays(np.asarray(north_m, float), np.asarray(east_m, float),
+                                      np.asarray(down_m, float))
+        lat, lon, _ = pymap3d.ned2geodetic(n, e, d, self.latitude_deg, self.longitude_deg,
+                                           self.height_m, ell=_WGS84, deg=True)
+        return np.asarray(lat, float), np.asarray(lon, float)
 
     def to_ground_ned(self, lat_rad: ArrayLike, lon_rad: ArrayLike, altitude_msl_m: ArrayLike
                       ) -> tuple[NDArray, NDArray, NDArray]:

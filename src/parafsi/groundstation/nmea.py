@@ -6,10 +6,15 @@ gpsd's "NMEA Revealed", https://gpsd.gitlab.io/gpsd/NMEA.html). A sentence witho
 checksum is rejected: the position of a release decision must never rest on an
 unverified line.
 
-Parsers are registered by sentence type in :data:`SENTENCE_PARSERS` (GGA: time, position,
-fix quality, satellites, HDOP, altitude; RMC: time, status, position, speed and course over
-ground, date). Every failure raises :class:`NmeaError` whose ``kind`` is one of
-:data:`ERROR_KINDS`, so the caller can count failures by kind.
+Framing, checksum verification and the field layout of each sentence type are pynmea2's
+(``pynmea2.parse(line, check=True)``, its GGA and RMC field tables); parafsi keeps on top of
+it what a release decision needs: the fault classification (a line is ``garbage``, fails
+its ``checksum``, is of an ``unsupported`` type, or is ``malformed``), strict range checks of
+every field it uses, SI units and the writers. Parsers are registered by sentence type in
+:data:`SENTENCE_PARSERS` (GGA: time, position, fix quality, satellites, HDOP, altitude; RMC:
+time, status, position, speed and course over ground, date). Every failure raises
+:class:`NmeaError` whose ``kind`` is one of :data:`ERROR_KINDS`, so the caller can count
+failures by kind.
 """
 
 from __future__ import annotations
@@ -18,6 +23,8 @@ import datetime as _dt
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+
+import pynmea2
 
 from .._exceptions import ReadError
 
@@ -149,7 +156,8 @@ def nmea_checksum(body: str) -> str:
     return f"{x:02X}"
 
 
-def _split_checked(line: str) -> list[str]:
+def _checked_message(line: str) -> tuple[str, pynmea2.NMEASentence]:
+    """The address field and pynmea2's sentence object of a checksum-verified line."""
     text = line.strip()
     if not text.startswith("$"):
         raise NmeaError("garbage", f"not an NMEA sentence (does not start with '$'): "
@@ -163,15 +171,27 @@ def _split_checked(line: str) -> list[str]:
     body, given = text[1:star], text[star + 1:]
     if len(given) != 2 or any(c not in "0123456789abcdefABCDEF" for c in given):
         raise NmeaError("checksum", f"NMEA checksum field {given!r} is not two hex digits")
-    expected = nmea_checksum(body)
-    if given.upper() != expected:
-        raise NmeaError("checksum", f"NMEA checksum mismatch: sentence says {given.upper()}, "
-                                    f"characters give {expected}")
-    fields = body.split(",")
-    address = fields[0]
+    address = body.split(",")[0]
     if not (len(address) >= 3 and address.isalnum() and address.isupper()):
         raise NmeaError("garbage", f"NMEA address field {address!r} is not a talker + type")
-    return fields
+    try:
+        msg = pynmea2.parse(text, check=True)
+    except pynmea2.ChecksumError as err:
+        raise NmeaError("checksum", f"NMEA checksum mismatch: sentence says {given.upper()}, "
+                                    f"characters give {nmea_checksum(body)}") from err
+    except pynmea2.SentenceTypeError as err:
+        kind = address[-3:] if not address.startswith("P") else address
+        raise NmeaError("unsupported", f"NMEA sentence type {address!r} is not used "
+                                       f"(parafsi reads: {', '.join(SENTENCE_PARSERS)})",
+                        sentence_type=kind) from err
+    except pynmea2.ParseError as err:
+        raise NmeaError("garbage", f"not an NMEA sentence: {text[:40]!r}") from err
+    return address, msg
+
+
+def _fields(msg: pynmea2.NMEASentence, names: tuple[str, ...]) -> list[str]:
+    """The raw text of ``names`` (pynmea2's field names); '' for fields past the end."""
+    return [msg.data[i] if (i := msg.name_to_idx[n]) < len(msg.data) else "" for n in names]
 
 
 def _time_of_day(field: str) -> float:
@@ -211,14 +231,19 @@ def _opt_int(field: str) -> int | None:
     return None if field == "" else int(field)
 
 
-def _parse_gga(talker: str, f: list[str]) -> GgaSentence:
-    if len(f) < 15:
-        raise ValueError(f"GGA needs 14 fields, has {len(f) - 1}")
+_GGA_FIELDS = ("timestamp", "lat", "lat_dir", "lon", "lon_dir", "gps_qual", "num_sats",
+               "horizontal_dil", "altitude", "altitude_units", "geo_sep")
+
+
+def _parse_gga(msg: pynmea2.NMEASentence) -> GgaSentence:
+    if len(msg.data) < 14:
+        raise ValueError(f"GGA needs 14 fields, has {len(msg.data)}")
+    t, lat, lat_h, lon, lon_h, qual, sats, hdop, alt, _, sep = _fields(msg, _GGA_FIELDS)
     return GgaSentence(
-        talker=talker, time_of_day_s=_time_of_day(f[1]),
-        lat_rad=_angle(f[2], f[3], lat=True), lon_rad=_angle(f[4], f[5], lat=False),
-        quality=int(f[6]) if f[6] else 0, satellites=_opt_int(f[7]), hdop=_opt_float(f[8]),
-        altitude_msl_m=_opt_float(f[9]), geoid_separation_m=_opt_float(f[11]))
+        talker=msg.talker, time_of_day_s=_time_of_day(t),
+        lat_rad=_angle(lat, lat_h, lat=True), lon_rad=_angle(lon, lon_h, lat=False),
+        quality=int(qual) if qual else 0, satellites=_opt_int(sats), hdop=_opt_float(hdop),
+        altitude_msl_m=_opt_float(alt), geoid_separation_m=_opt_float(sep))
 
 
 def _parse_date(field: str) -> _dt.date | None:
@@ -230,26 +255,30 @@ def _parse_date(field: str) -> _dt.date | None:
     return _dt.date(2000 + yy if yy < 80 else 1900 + yy, int(field[2:4]), int(field[0:2]))
 
 
-def _parse_rmc(talker: str, f: list[str]) -> RmcSentence:
-    if len(f) < 12:
-        raise ValueError(f"RMC needs at least 11 fields, has {len(f) - 1}")
-    mode = f[12] if len(f) > 12 else ""
-    status = f[2]
+_RMC_FIELDS = ("timestamp", "status", "lat", "lat_dir", "lon", "lon_dir", "spd_over_grnd",
+               "true_course", "datestamp")
+
+
+def _parse_rmc(msg: pynmea2.NMEASentence) -> RmcSentence:
+    if len(msg.data) < 11:
+        raise ValueError(f"RMC needs at least 11 fields, has {len(msg.data)}")
+    t, status, lat, lat_h, lon, lon_h, sog, cog, date = _fields(msg, _RMC_FIELDS)
+    mode = msg.data[11] if len(msg.data) > 11 else ""         # NMEA 2.3 mode indicator
     if status not in ("A", "V"):
         raise ValueError(f"status {status!r} is not A or V")
-    speed = _opt_float(f[7])
-    course = _opt_float(f[8])
+    speed = _opt_float(sog)
+    course = _opt_float(cog)
     return RmcSentence(
-        talker=talker, time_of_day_s=_time_of_day(f[1]),
+        talker=msg.talker, time_of_day_s=_time_of_day(t),
         valid=status == "A" and mode not in ("N", "E"),
-        lat_rad=_angle(f[3], f[4], lat=True), lon_rad=_angle(f[5], f[6], lat=False),
+        lat_rad=_angle(lat, lat_h, lat=True), lon_rad=_angle(lon, lon_h, lat=False),
         speed_m_s=None if speed is None else speed * KNOT_M_S,
         course_rad=None if course is None else math.radians(course),
-        date=_parse_date(f[9]))
+        date=_parse_date(date))
 
 
-#: Sentence type -> parser(talker, fields) (a new type is one entry).
-SENTENCE_PARSERS: dict[str, Callable[[str, list[str]], GgaSentence | RmcSentence]] = {
+#: Sentence type -> parser(pynmea2 sentence) (a new type is one entry).
+SENTENCE_PARSERS: dict[str, Callable[[pynmea2.NMEASentence], GgaSentence | RmcSentence]] = {
     "GGA": _parse_gga,
     "RMC": _parse_rmc,
 }
@@ -279,16 +308,15 @@ def parse_sentence(line: str) -> GgaSentence | RmcSentence:
     >>> s.quality, s.satellites, s.altitude_msl_m
     (1, 8, 545.4)
     """
-    fields = _split_checked(line)
-    address = fields[0]
-    talker, kind = (address[:-3], address[-3:]) if not address.startswith("P") else ("P", address)
+    address, msg = _checked_message(line)
+    kind = msg.sentence_type if isinstance(msg, pynmea2.TalkerSentence) else address
     parser = SENTENCE_PARSERS.get(kind)
     if parser is None:
         raise NmeaError("unsupported", f"NMEA sentence type {address!r} is not used "
                                        f"(parafsi reads: {', '.join(SENTENCE_PARSERS)})",
                         sentence_type=kind)
     try:
-        return parser(talker, fields)
+        return parser(msg)
     except (ValueError, IndexError) as err:
         raise NmeaError("malformed", f"{address} sentence has a bad field: {err}",
                         sentence_type=kind) from err
