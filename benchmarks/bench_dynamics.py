@@ -28,7 +28,7 @@ from parafsi.dynamics import (
     Uncertainty,
     monte_carlo,
     predict_impact,
-    read_wind_csv,
+    read_wind_file,
 )
 from parafsi.dynamics import _kernels as kn
 from parafsi.dynamics.montecarlo import _sample
@@ -48,7 +48,7 @@ def main() -> None:
     args = parser.parse_args()
     cfg = load_sweep(EXAMPLES / "paper_dgb.toml").base
     table = AeroTable.read(EXAMPLES / "aero_table")
-    wind = read_wind_csv(EXAMPLES / "wind_profile.csv")
+    wind = read_wind_file(EXAMPLES / "wind_profile.csv")
     system = DescentSystem.from_case(cfg)
     atm = Atmosphere()
     release = Release(latitude_deg=40.0, longitude_deg=116.0, height_m=251.0)

@@ -94,3 +94,23 @@ def test_decide_release_states_the_wind_rule():
     assert decide_release(Pred(), area).code == "go"               # no wind: overlap only
     with pytest.raises(ParameterError, match="release_height_m"):
         decide_release(Pred(), area, wind=ok)
+
+
+def test_one_reader_aliases_components_json_and_line_numbers(tmp_path):
+    p = tmp_path / "w.csv"
+    p.write_text("# station mast\nHeight_m, wind_north_m_s, wind_east_m_s\n100,1,2\n10,0.5,1\n")
+    w = read_wind_file(p)
+    np.testing.assert_allclose(w.altitude_m, [10.0, 100.0])
+    np.testing.assert_allclose(w.velocity(100.0), [1.0, 2.0])
+    j = tmp_path / "w.json"
+    j.write_text('{"levels": {"alt_m": [10, 100], "speed": [4, 4], "dir_deg": [90, 90]}}')
+    np.testing.assert_allclose(read_wind_file(j).velocity(50.0), [0.0, -4.0], atol=1e-12)
+    j.write_text('{"alt_m": [10, 100], "speed": [4, -1], "dir_deg": [90, 90]}')
+    with pytest.raises(ReadError, match=r"level 2.*negative speed"):
+        read_wind_file(j)
+    p.write_text("altitude_m,speed_m_s,direction_deg\n10,3,270\n\n# gap\n20,x,270\n")
+    with pytest.raises(ReadError, match="line 5"):
+        read_wind_file(p)
+    p.write_bytes(b"altitude_m,speed_m_s,direction_deg\n10,3,270\xff\n")
+    with pytest.raises(ReadError, match="not UTF-8"):
+        read_wind_file(p)

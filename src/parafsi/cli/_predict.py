@@ -146,7 +146,7 @@ def run(args: argparse.Namespace) -> int:
         DescentSimulation,
         DescentSystem,
         prediction_document,
-        read_wind_csv,
+        read_wind_file,
     )
     from ..dynamics.decision import CircleArea, decide_release, read_landing_area
     from ..dynamics.montecarlo import MonteCarloSettings, Uncertainty, monte_carlo
@@ -157,7 +157,7 @@ def run(args: argparse.Namespace) -> int:
     cfg = _pick_case(sweep)
     d = cfg.descent
     table = AeroTable.read(args.table)
-    wind = read_wind_csv(args.wind, roughness_length_m=d.wind_roughness_length_m)
+    wind = read_wind_file(args.wind, roughness_length_m=d.wind_roughness_length_m)
     release = _release(args, cfg, wind)
     atmosphere = Atmosphere(ground_pressure_pa=d.ground_pressure_pa,
                             ground_temperature_k=d.ground_temperature_k)

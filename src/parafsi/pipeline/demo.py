@@ -368,14 +368,14 @@ def _predict_stage(cfg, table_dir: Path, settings: DemoSettings, wind_csv: Path,
         monte_carlo,
         prediction_document,
         read_landing_area,
-        read_wind_csv,
+        read_wind_file,
     )
     from ..dynamics.decision import CircleArea
     from ..surrogate import AeroTable
 
     d = cfg.descent
     table = AeroTable.read(table_dir)
-    wind = read_wind_csv(wind_csv, roughness_length_m=d.wind_roughness_length_m)
+    wind = read_wind_file(wind_csv, roughness_length_m=d.wind_roughness_length_m)
     atmosphere = Atmosphere(ground_pressure_pa=d.ground_pressure_pa,
                             ground_temperature_k=d.ground_temperature_k)
     system = DescentSystem.from_case(cfg)
