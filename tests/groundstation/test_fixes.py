@@ -103,3 +103,30 @@ def test_csv_nan_or_out_of_range_is_an_invalid_fix(row):
 
 def test_csv_bad_time_is_garbage():
     assert GpsDecoder().decode("yesterday,40,116,12").status == "garbage"
+
+
+def _gsa(fix_type: int, pdop: str = "1.8", hdop: str = "1.0", vdop: str = "1.5") -> str:
+    body = f"GPGSA,A,{fix_type},04,05,09,12,,,,,,,,,{pdop},{hdop},{vdop}"
+    return f"${body}*{nmea_checksum(body)}"
+
+
+def test_gsa_fix_type_gates_the_gga():
+    from parafsi.groundstation.nmea import GsaSentence, parse_sentence
+
+    s = parse_sentence(_gsa(3))
+    assert isinstance(s, GsaSentence) and (s.fix_type, s.pdop, s.hdop, s.vdop) == \
+        (3, 1.8, 1.0, 1.5)
+    d = GpsDecoder(fallback_date=dt.date(2024, 5, 3))
+    gga = format_gga(time_of_day_s=3600.0, lat_rad=LAT, lon_rad=LON, altitude_msl_m=300.0)
+    assert d.decode(gga).status == "fix"                          # no GSA seen: GGA decides
+    assert d.decode(_gsa(2)).message == "GSA (2-D fix)"
+    out = d.decode(format_gga(time_of_day_s=3601.0, lat_rad=LAT, lon_rad=LON,
+                              altitude_msl_m=300.0))
+    assert out.status == "invalid_fix" and "2-D fix" in out.message
+    d.decode(_gsa(1))
+    assert "no fix" in d.decode(gga).message
+    d.decode(_gsa(3))
+    assert d.decode(format_gga(time_of_day_s=3602.0, lat_rad=LAT, lon_rad=LON,
+                               altitude_msl_m=300.0)).status == "fix"
+    bad = "GPGSA,A,7,04,05,09,12,,,,,,,,,1.8,1.0,1.5"
+    assert d.decode(f"${bad}*{nmea_checksum(bad)}").status == "malformed"

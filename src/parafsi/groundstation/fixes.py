@@ -2,7 +2,10 @@
 
 :class:`GpsDecoder` classifies every line (:data:`LINE_STATUSES`) so the loop can count and
 log it. A *fix* needs a time, a position and an altitude: GGA gives them, RMC gives the date
-(GGA has only the time of day), speed and course over ground. CSV lines carry the full time
+(GGA has only the time of day), speed and course over ground. GSA gives the fix type: while
+the latest GSA says "no fix" or "2-D fix" (the altitude is held, not measured), GGAs are
+invalid fixes. GSA carries no time; receivers send it once per epoch, before or after the
+GGA, so a drop to 2-D is seen at the latest one epoch late. CSV lines carry the full time
 stamp themselves.
 """
 
@@ -14,7 +17,14 @@ import math
 from dataclasses import dataclass
 
 from ._timefmt import parse_time
-from .nmea import VALID_GGA_QUALITIES, GgaSentence, NmeaError, RmcSentence, parse_sentence
+from .nmea import (
+    VALID_GGA_QUALITIES,
+    GgaSentence,
+    GsaSentence,
+    NmeaError,
+    RmcSentence,
+    parse_sentence,
+)
 
 __all__ = ["CSV_COLUMNS", "LINE_STATUSES", "DecodedLine", "GpsDecoder", "GpsFix"]
 
@@ -126,6 +136,7 @@ class GpsDecoder:
         self._date_tod = 0.0
         self._fallback_tod: float | None = None
         self._last_rmc: RmcSentence | None = None
+        self._last_gsa: GsaSentence | None = None
         self._csv_columns: dict[str, int] | None = None
 
     # -- NMEA -----------------------------------------------------------------------------
@@ -155,6 +166,10 @@ class GpsDecoder:
             if err.kind == "malformed" and err.sentence_type == "GGA":
                 return DecodedLine(status="invalid_fix", message=str(err))
             return DecodedLine(status=err.kind, message=str(err))
+        if isinstance(s, GsaSentence):
+            self._last_gsa = s
+            kind = {1: "no fix", 2: "2-D fix", 3: "3-D fix", None: "fix type empty"}
+            return DecodedLine(status="aux", message=f"GSA ({kind[s.fix_type]})")
         if isinstance(s, RmcSentence):
             if s.date is not None:
                 self._date, self._date_tod = s.date, s.time_of_day_s
@@ -177,6 +192,10 @@ class GpsDecoder:
             problems.append(f"{s.satellites} satellites < {MIN_SATELLITES_3D} for a 3-D fix")
         if same_epoch and not rmc.valid:
             problems.append("RMC of the same epoch says void")
+        gsa = self._last_gsa
+        if gsa is not None and gsa.fix_type in (1, 2):
+            what = "no fix" if gsa.fix_type == 1 else "a 2-D fix"
+            problems.append(f"the latest GSA reports {what} (altitude not measured)")
         if problems:
             return DecodedLine(status="invalid_fix", message="GGA: " + "; ".join(problems),
                                time_s=t)

@@ -12,7 +12,8 @@ it what a release decision needs: the fault classification (a line is ``garbage`
 its ``checksum``, is of an ``unsupported`` type, or is ``malformed``), strict range checks of
 every field it uses, SI units and the writers. Parsers are registered by sentence type in
 :data:`SENTENCE_PARSERS` (GGA: time, position, fix quality, satellites, HDOP, altitude; RMC:
-time, status, position, speed and course over ground, date). Every failure raises
+time, status, position, speed and course over ground, date; GSA: fix type 1/2/3 and the
+dilutions of precision). Every failure raises
 :class:`NmeaError` whose ``kind`` is one of :data:`ERROR_KINDS`, so the caller can count
 failures by kind.
 """
@@ -34,6 +35,7 @@ __all__ = [
     "SENTENCE_PARSERS",
     "VALID_GGA_QUALITIES",
     "GgaSentence",
+    "GsaSentence",
     "NmeaError",
     "RmcSentence",
     "format_gga",
@@ -134,6 +136,29 @@ class RmcSentence:
     date: _dt.date | None
 
     sentence_type = "RMC"
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class GsaSentence:
+    """GSA: GNSS DOP and active satellites.
+
+    Parameters
+    ----------
+    talker : str
+        Talker id.
+    fix_type : int or None
+        1 no fix, 2 2-D fix (altitude not measured), 3 3-D fix; None when empty.
+    pdop, hdop, vdop : float or None
+        Position, horizontal and vertical dilution of precision [-].
+    """
+
+    talker: str
+    fix_type: int | None
+    pdop: float | None
+    hdop: float | None
+    vdop: float | None
+
+    sentence_type = "GSA"
 
 
 def nmea_checksum(body: str) -> str:
@@ -277,14 +302,30 @@ def _parse_rmc(msg: pynmea2.NMEASentence) -> RmcSentence:
         date=_parse_date(date))
 
 
+_GSA_FIELDS = ("mode_fix_type", "pdop", "hdop", "vdop")
+
+
+def _parse_gsa(msg: pynmea2.NMEASentence) -> GsaSentence:
+    if len(msg.data) < 17:
+        raise ValueError(f"GSA needs 17 fields, has {len(msg.data)}")
+    fix, pdop, hdop, vdop = _fields(msg, _GSA_FIELDS)
+    fix_type = _opt_int(fix)
+    if fix_type is not None and fix_type not in (1, 2, 3):
+        raise ValueError(f"fix type {fix!r} is not 1, 2 or 3")
+    return GsaSentence(talker=msg.talker, fix_type=fix_type, pdop=_opt_float(pdop),
+                       hdop=_opt_float(hdop), vdop=_opt_float(vdop))
+
+
 #: Sentence type -> parser(pynmea2 sentence) (a new type is one entry).
-SENTENCE_PARSERS: dict[str, Callable[[pynmea2.NMEASentence], GgaSentence | RmcSentence]] = {
+SENTENCE_PARSERS: dict[str, Callable[[pynmea2.NMEASentence],
+                                     GgaSentence | RmcSentence | GsaSentence]] = {
     "GGA": _parse_gga,
     "RMC": _parse_rmc,
+    "GSA": _parse_gsa,
 }
 
 
-def parse_sentence(line: str) -> GgaSentence | RmcSentence:
+def parse_sentence(line: str) -> GgaSentence | RmcSentence | GsaSentence:
     """Verify the checksum of one NMEA line and parse it.
 
     Parameters
@@ -294,7 +335,7 @@ def parse_sentence(line: str) -> GgaSentence | RmcSentence:
 
     Returns
     -------
-    GgaSentence or RmcSentence
+    GgaSentence, RmcSentence or GsaSentence
 
     Raises
     ------
