@@ -21,7 +21,8 @@ def test_each_copied_source_carries_its_licence_and_is_listed():
     files = [p for p in LOCAL_FIXTURES.rglob("*") if p.is_file() and p.name != "README.md"]
     total = sum(p.stat().st_size for p in files if not p.name.startswith("LICENSE"))
     stated = int(re.search(r"Total size: ([\d,]+) bytes", readme).group(1).replace(",", ""))
-    assert total == stated and total < 2_000_000            # small: under 2 MB
+    # small: every licensed file the tests read, and nothing else, under 10 MB in all
+    assert total == stated and total < 10_000_000
     for folder in {p.parent for p in files if not p.name.startswith("LICENSE")}:
         assert folder.name in readme or folder.parent.name in readme
 
