@@ -333,6 +333,9 @@ def _run(src: _Source, recs: _Records, body: Callable[[int, str], None]) -> Time
 
 _DOTTED = re.compile(r"^\s*(?P<label>[A-Za-z(][^.]*?(?:\.[^.\s][^.]*?)*?)\s*\.{2,}\s*"
                      r"(?P<rest>.*)$")
+#: A label closed by a single dot before its value (glstat's ``energy ratio w/o eroded
+#: energy.``): accepted only when the label is one the format knows.
+_ONE_DOT = re.compile(rf"^\s*(?P<label>[A-Za-z(][^.]*?)\s*\.\s+(?P<rest>{_NUM}.*)$")
 
 
 def _parse_dotted(src: _Source) -> TimeHistory:
@@ -344,7 +347,10 @@ def _parse_dotted(src: _Source) -> TimeHistory:
     def body(i: int, line: str) -> None:
         m = _DOTTED.match(line)
         if not m:
-            return  # banners, "dt of cycle ..." lines, blank-padded titles
+            m = _ONE_DOT.match(line)
+            if not m or not (_norm(m.group("label")) in fmt.fields or any(
+                    k.endswith(":" + _norm(m.group("label"))) for k in fmt.fields)):
+                return  # banners, "dt of cycle ..." lines, blank-padded titles
         label = _norm(m.group("label"))
         rest = m.group("rest")
         values = src.numbers(i, rest)
@@ -457,9 +463,19 @@ def _parse_table(src: _Source) -> TimeHistory:
 def _parse_resultants(src: _Source) -> TimeHistory:
     fmt = src.fmt
     recs = _Records(src)
-    state = {"beam": None, "expect": False, "in_beams": False}
-    cols = [fmt.fields[f"beam:{k}"] for k in range(6)]
+    state: dict[str, object] = {"beam": None, "expect": False, "in_beams": False}
+    cols: list[list[tuple[str, str]]] = [[]]
     last_time: list[float | None] = [None]
+
+    def titles(line: str) -> list[tuple[str, str]]:
+        # column titles after "resultants": single words except the two-word "pl eps"
+        # (R13 adds the beam's plastic strain as a seventh column)
+        text = " ".join(line.lower().split()[1:]).replace("pl eps", "pl_eps")
+        out = []
+        for t in text.split():
+            spec = fmt.fields.get(f"beam:{t}")
+            out.append(spec if spec is not None else (_slug(t), "unknown"))
+        return out
 
     def body(i: int, line: str) -> None:
         low = " ".join(line.lower().split())
@@ -479,12 +495,14 @@ def _parse_resultants(src: _Source) -> TimeHistory:
             return
         if low.startswith("resultants"):
             state["expect"] = True
+            cols[0] = titles(line)
             return
         if state["expect"]:
             values = src.numbers(i, line)
-            if len(values) != 6:
-                raise src.error(i, f"expected 6 beam resultants, found {len(values)}")
-            for (name, dim), v in zip(cols, values, strict=True):
+            if len(values) != len(cols[0]) or not cols[0]:
+                raise src.error(i, f"expected {len(cols[0])} beam resultants "
+                                   f"({' '.join(n for n, _ in cols[0])}), found {len(values)}")
+            for (name, dim), v in zip(cols[0], values, strict=True):
                 recs.put(name, dim, state["beam"], v, i)
             state["expect"] = False
 
@@ -587,6 +605,7 @@ def _parse_secforc(src: _Source) -> TimeHistory:
 _SPC_TIME = re.compile(rf"output at time\s*=\s*(?P<t>{_NUM})", re.I)
 _SPC_NODE = re.compile(r"node\s*=\s*(?P<id>\d+)\s+local\s+x,\s*y,\s*z\s+(?P<kind>forces|moments)"
                        r"\s*=\s*(?P<rest>.*)$", re.I)
+_SPC_SETID = re.compile(r"\bsetid\s*=\s*\d+", re.I)
 _SPC_RES = re.compile(r"(?P<kind>force|moment)\s+resultants\s*=\s*(?P<rest>.*)$", re.I)
 
 
@@ -601,7 +620,8 @@ def _parse_spcforc(src: _Source) -> TimeHistory:
             return
         m = _SPC_NODE.search(line)
         if m:
-            vals = src.numbers(i, m.group("rest"))
+            # R14 and later end the line with the constraint set: "... setid= N"
+            vals = src.numbers(i, _SPC_SETID.sub("", m.group("rest")))
             if len(vals) != 3:
                 raise src.error(i, f"expected 3 {m.group('kind')}, found {len(vals)}")
             kind = "force" if m.group("kind").lower() == "forces" else "moment"
@@ -892,9 +912,10 @@ register_ascii_format(AsciiFormat(
     name="elout", layout="resultants",
     description="beam/cable resultants (axial force per line element); shell and solid "
                 "stress blocks are skipped",
-    fields={"beam:0": ("axial", "force"), "beam:1": ("shear_s", "force"),
-            "beam:2": ("shear_t", "force"), "beam:3": ("moment_s", "moment"),
-            "beam:4": ("moment_t", "moment"), "beam:5": ("torsion", "moment")}))
+    fields={"beam:axial": ("axial", "force"), "beam:shear-s": ("shear_s", "force"),
+            "beam:shear-t": ("shear_t", "force"), "beam:moment-s": ("moment_s", "moment"),
+            "beam:moment-t": ("moment_t", "moment"), "beam:torsion": ("torsion", "moment"),
+            "beam:pl_eps": ("plastic_strain", "dimensionless")}))
 
 register_ascii_format(AsciiFormat(
     name="nodfor", layout="keyed", time_label="t",

@@ -3,7 +3,10 @@
 Rules (../shared/reference/lsdyna_results_formats.md section 14), in this order:
 
 1. a spaced ``E r r o r   t e r m i n a t i o n`` banner (spacing and case vary) -> ``error``,
-   with the ``*** Error ...`` block printed above it as the message;
+   with every ``*** Error ...`` block printed above it as the message, first cause first
+   (a closing "input phase completed with N fatal errors" never hides the cause); a user
+   stop (``*** termination due to sense switch: stop ***``) without an error block is
+   ``incomplete`` with "stopped by the user" (the states up to the stop are valid);
 2. a ``N o r m a l    t e r m i n a t i o n`` banner -> ``normal`` (the exit code is never
    trusted);
 3. a log without either banner -> ``incomplete`` (killed, wall time, disk full): the message
@@ -47,7 +50,10 @@ _CYCLE = re.compile(rf"^\s*(?P<cycle>\d+)\s+t\s+(?P<t>{NUMBER_PATTERN})\s+dt\s+{
 _ENDTIM = re.compile(rf"^\s*termination time\s*\.{{3,}}\s*(?P<t>{NUMBER_PATTERN})", re.I)
 _PROBLEM_TIME = re.compile(rf"^\s*problem time\s*=\s*(?P<t>{NUMBER_PATTERN})", re.I)
 _PROBLEM_CYCLE = re.compile(r"^\s*problem cycle\s*=\s*(?P<c>\d+)", re.I)
-_VERSION = re.compile(r"\|\s*Version\s*:\s*(?P<v>.*?)\s+Date", re.I)
+_VERSION = re.compile(r"\|\s*Version\s*:\s*(?P<v>.*?)\s*(?:Date\b|\|)", re.I)
+_REVISION = re.compile(r"\|\s*Revision\s*:\s*(?P<v>.*?)\s*(?:Time\b|\|)", re.I)
+_USER_STOP = re.compile(r"termination\s+due\s+to\s+sense\s+switch\s*:?\s*(?P<what>[\w.]*)",
+                        re.I)
 _PRECISION = re.compile(r"\|\s*Precision\s*:\s*(?P<p>.*?)\s*\|", re.I)
 _STDOUT_NAMES = re.compile(r"^(d3hsp|messag|mes\d{4}|stdout|lsrun\.out\.txt|.*\.log|"
                            r"(?!status\.out$).*\.out)$", re.I)
@@ -96,8 +102,8 @@ def log_files(directory: str | os.PathLike) -> list[Path]:
 
 def _scan(path: Path) -> dict:
     info: dict = {"normal": False, "error": False, "error_text": [], "endtim": None,
-                  "last_time": None, "last_cycle": None, "version": "", "precision": "",
-                  "warnings": 0, "reached": False}
+                  "last_time": None, "last_cycle": None, "version": "", "revision": "",
+                  "precision": "", "warnings": 0, "reached": False, "user_stop": ""}
     block: list[str] = []
     in_block = False
     try:
@@ -114,9 +120,15 @@ def _scan(path: Path) -> dict:
                     continue
                 in_block = False
             if _ERROR_LINE.search(line):
+                # every error block is kept, in file order: the first is usually the cause,
+                # the last a generic "input phase completed with N fatal errors"
                 block = [" ".join(line.split())]
                 in_block = True
-                info["error_text"] = block
+                info["error_text"].append(block)
+                continue
+            m = _USER_STOP.search(line)
+            if m:
+                info["user_stop"] = m.group("what") or "stop"
                 continue
             if _ERROR.search(line):
                 info["error"] = True
@@ -149,6 +161,10 @@ def _scan(path: Path) -> dict:
                 m = _VERSION.search(line)
                 if m:
                     info["version"] = m.group("v")
+            if not info["revision"]:
+                m = _REVISION.search(line)
+                if m:
+                    info["revision"] = m.group("v")
             if not info["precision"]:
                 m = _PRECISION.search(line)
                 if m:
@@ -186,18 +202,31 @@ def read_status(paths: str | os.PathLike | list[Path], *,
     last_cycle = max((i["last_cycle"] for _, i in infos if i["last_cycle"] is not None),
                      default=None)
     version = next((i["version"] for _, i in infos if i["version"]), "")
+    revision = next((i["revision"] for _, i in infos if i["revision"]), "")
+    # R13 and later print only the major release on the Version line ("smp d R13") and
+    # the full build on a separate Revision line
+    if revision and revision not in version and not re.search(r"R\d+\.\d", version):
+        version = f"{version} (revision {revision})" if version else revision
     precision = next((i["precision"] for _, i in infos if i["precision"]), "")
     warnings_n = max((i["warnings"] for _, i in infos), default=0)
     common = dict(files=tuple(files), termination_time=endtim, last_time=last_time,
                   last_cycle=last_cycle, version=version, precision=precision,
                   n_warnings=warnings_n)
     errors = [(f, i) for f, i in infos if i["error"]]
+    when = f"t = {last_time:g}" if last_time is not None else "an unknown time"
+    stop = next((i["user_stop"] for _, i in infos if i["user_stop"]), "")
+    if stop and not any(i["error_text"] for _, i in infos):
+        of = f" of the termination time {endtim:g}" if endtim is not None else ""
+        cyc = f"cycle {last_cycle}, " if last_cycle is not None else ""
+        return TerminationStatus(
+            status="incomplete", message=f"stopped by the user (sense switch {stop!r}) at "
+                                         f"{cyc}{when}{of}", **common)
     if errors:
         f, i = next(((f, i) for f, i in errors if i["error_text"]), errors[0])
-        text = " ".join(i["error_text"]) or "error termination banner without an error text"
+        blocks = [" ".join(b) for b in i["error_text"]]
+        text = "; ".join(dict.fromkeys(blocks)) or "error termination banner without an error text"
         where = f" (cycle {last_cycle}, t = {last_time:g})" if last_time is not None else ""
         return TerminationStatus(status="error", message=f"{f.name}: {text}{where}", **common)
-    when = f"t = {last_time:g}" if last_time is not None else "an unknown time"
     if any(i["normal"] for _, i in infos):
         if endtim is not None and last_time is not None and last_time < endtim * (1 - 1e-6):
             msg = (f"normal termination at {when}, before the termination time {endtim:g} "
