@@ -89,3 +89,91 @@ def test_version_of_r13_and_later(tmp_path, box, version):
     assert read_status(tmp_path).version == version
 
 
+
+
+# --- d3plot part identity, names, family gaps ---------------------------------------------
+
+def _three_parts():
+    """Canopy disk (part 6 = ordinal 3 of 1, 2, 6), a band ring and a payload square."""
+    from .meshes import annulus_with_gap
+
+    xyz, shells, ring, exact = annulus_with_gap()
+    sq = np.array([[-0.05, -0.05, -3.0], [0.05, -0.05, -3.0], [0.05, 0.05, -3.0],
+                   [-0.05, 0.05, -3.0]])
+    n = len(xyz)
+    return (np.vstack([xyz, sq]), np.vstack([shells, [[n, n + 1, n + 2, n + 3]]]),
+            np.concatenate([ring, [2]]), exact)
+
+
+@pytest.mark.parametrize("title_ids", [(1, 2, 6), (1, 2, 3)])
+def test_part_titles_by_value_or_by_ordinal(tmp_path, title_ids):
+    from parafsi.postprocess import UNIT_SYSTEMS, d3plot_area, inspect_d3plot
+
+    xyz, shells, pidx, exact = _three_parts()
+    # parts 1 = payload?  No: user ids 1, 2, 6 with titles in input order
+    p = W.d3plot(tmp_path / "d3plot", [xyz, xyz], shells, [0.0, 1.0], part_index=pidx,
+                 part_ids=(1, 2, 6), titles=("disk", "band", "payload box"),
+                 title_ids=title_ids)
+    info = inspect_d3plot(p)
+    assert [(i, t) for i, t, _ in info.parts] == [(1, "disk"), (2, "band"), (6, "payload box")]
+    assert bool(info.notes) is (title_ids == (1, 2, 3))   # by position: said so
+    area = d3plot_area(p, units=UNIT_SYSTEMS["kg-m-s"], warn=False)
+    assert area.parts == (1, 2)
+    assert np.all(np.abs(area.area_m2 - exact) <= area.error_bound_m2)
+
+
+def test_uncertain_titles_are_said(tmp_path):
+    from parafsi.postprocess import inspect_d3plot
+
+    xyz, shells, pidx, _ = _three_parts()
+    p = W.d3plot(tmp_path / "d3plot", [xyz, xyz], shells, [0.0, 1.0], part_index=pidx,
+                 part_ids=(1, 2, 6), titles=("disk", "band", "payload"), title_ids=(1, 2, 9))
+    info = inspect_d3plot(p)
+    assert any("uncertain" in n for n in info.notes)
+    assert [t for _, t, _ in info.parts] == ["disk", "band", ""]
+
+
+@pytest.mark.parametrize(("title", "canopy"), [
+    ("Left ventricle", False), ("repair patch", False), ("boxer", False),
+    ("vent band", True), ("disk_1", True), ("band-gores", True), ("canopy gores", True),
+    ("suspension lines", False), ("ALE air", False), ("fabric", True)])
+def test_canopy_titles_match_words(title, canopy):
+    from parafsi.postprocess._d3plot import CANOPY_TITLE, NOT_CANOPY_TITLE
+
+    assert (bool(CANOPY_TITLE.search(title)) and not NOT_CANOPY_TITLE.search(title)) is canopy
+
+
+def test_d3plot_under_another_base_name_and_family_gap(tmp_path):
+    from parafsi.postprocess import read_run
+    from parafsi.postprocess._run import detect_files
+
+    from .meshes import disk_with_vent
+
+    xyz, shells, exact = disk_with_vent(radius=1.0, vent=0.1)
+    states = [xyz * s for s in np.linspace(0.2, 1.0, 30)]
+    for name in ("iter3.d3plot", "result"):
+        d = tmp_path / name.replace(".", "_")
+        W.d3plot(d / name, states, shells, np.linspace(0, 0.3, 30), titles=("canopy",))
+        assert [p.name for p in detect_files(d)["d3plot"]] == [name]
+        run = read_run(d)
+        assert run.has("projected_area_m2"), run.problems
+    # a family with a member missing: d3plot, d3plot02 (no d3plot01)
+    d = tmp_path / "gap"
+    W.d3plot(d / "d3plot", states, shells, np.linspace(0, 0.3, 30), titles=("canopy",))
+    members = sorted(p.name for p in d.iterdir())
+    assert len(members) >= 3, members
+    (d / members[1]).unlink()
+    with pytest.warns(UserWarning, match="not contiguous"):
+        run = read_run(d)
+    assert any("not contiguous" in n and members[1] in n for n in run.notes)
+
+
+def test_unread_files_are_listed(tmp_path):
+    from parafsi.postprocess import read_run
+
+    W.messag(tmp_path / "messag", end="normal")
+    (tmp_path / "deforc").write_text(" nothing\n")
+    (tmp_path / "mystery_database").write_bytes(b"\x08\x04\x08\x01\x08" + b"\0" * 300)
+    run = read_run(tmp_path)
+    note = next(n for n in run.notes if "not read by parafsi" in n)
+    assert "mystery_database (LSDA)" in note

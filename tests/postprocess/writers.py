@@ -260,8 +260,12 @@ def messag(path: Path, *, end: str, endtim: float = 1.0, last_t: float = 1.0,
 
 def d3plot(path: Path, states, shells, times, *, part_index=None, part_ids=(1,),
            titles=("canopy disk",), double: bool = False, numbering: bool = True,
-           single_file: bool = False, alive=None) -> Path:
-    """Write a d3plot family with lasso-python (node positions per state)."""
+           single_file: bool = False, alive=None, title_ids=None) -> Path:
+    """Write a d3plot family with lasso-python (node positions per state).
+
+    ``title_ids``: the ids the part-title section numbers its titles with (default the part
+    ids; ``range(1, n + 1)`` writes the ordinal numbering some R14 families use).
+    """
     dyna = lasso_dyna()
     at = dyna.ArrayType
     d = dyna.D3plot()
@@ -275,7 +279,7 @@ def d3plot(path: Path, states, shells, times, *, part_index=None, part_ids=(1,),
         part_index if part_index is not None else np.zeros(len(shells), int))
     if numbering:
         d.arrays[at.part_ids] = np.asarray(part_ids)
-    d.arrays[at.part_titles_ids] = np.asarray(part_ids)
+    d.arrays[at.part_titles_ids] = np.asarray(part_ids if title_ids is None else title_ids)
     d.arrays[at.part_titles] = np.array([t.encode().ljust(72) for t in titles])
     d.arrays[at.global_timesteps] = np.asarray(times, dtype=ftype)
     d.arrays[at.node_displacement] = states

@@ -31,12 +31,22 @@ from ._area import DEFAULT_RESOLUTION, projected_area
 from ._lasso import lasso_dyna
 from ._units import UnitSystem
 
-__all__ = ["AreaHistory", "D3plotInfo", "d3plot_area", "d3plot_family", "inspect_d3plot",
-           "select_canopy_parts"]
+__all__ = ["AreaHistory", "D3plotInfo", "d3plot_area", "d3plot_family", "family_gaps",
+           "inspect_d3plot", "is_d3plot_base", "select_canopy_parts"]
 
 #: Part titles that name canopy fabric (case-insensitive) and those that never do.
-CANOPY_TITLE = re.compile(r"canopy|disk|disc|gap|band|vent|gore|fabric|skirt|crown|roof", re.I)
-NOT_CANOPY_TITLE = re.compile(r"payload|line|riser|air|ale|box|rigid|store|ambient|inlet", re.I)
+#: Whole words only (``vent`` never matches 'Left ventricle', ``air`` never 'repair'); digits,
+#: ``_`` and ``-`` separate words ('disk_1', 'band-gores'), a plural ``s`` is allowed.
+def _words(*words: str) -> re.Pattern[str]:
+    return re.compile(r"(?<![a-z])(?:" + "|".join(words) + r")s?(?![a-z])", re.I)
+
+
+CANOPY_TITLE = _words("canopy", "canopie", "disk", "disc", "gap", "band", "vent", "gore",
+                      "fabric", "skirt", "crown", "roof")
+NOT_CANOPY_TITLE = _words("payload", "line", "riser", "air", "ale", "box", "rigid", "store",
+                          "ambient", "inlet")
+#: Base names of d3plot families besides ``d3plot`` (LS-DYNA's ``d3plot=NAME`` option).
+D3PLOT_NAME = re.compile(r"^(?:.*[._-])?d3plot(?:\.fz)?$", re.I)
 _CHUNK_BYTES = 64 * 2**20
 _RIGID_MATERIAL = 20
 
@@ -63,6 +73,9 @@ class D3plotInfo:
         Whether states carry nodal positions (``IU = 1``).
     title : str
         Deck title.
+    notes : tuple of str
+        What is uncertain about the family (part titles mapped by position, missing family
+        members).
     """
 
     path: Path
@@ -76,6 +89,7 @@ class D3plotInfo:
     parts: tuple[tuple[int, str, int], ...]
     has_coordinates: bool
     title: str
+    notes: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -114,12 +128,88 @@ class AreaHistory:
 
 
 def d3plot_family(path: str | os.PathLike) -> list[Path]:
-    """The base file and its numbered continuation files, in numeric order."""
+    """The base file and its numbered continuation files, in numeric order.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The base file (``d3plot``, ``iter3.d3plot``, ...).
+
+    Returns
+    -------
+    list of Path
+        The base file, then ``<base>01``, ``<base>02``, ... sorted by their number.
+    """
     base = Path(path)
+    return [base] + [p for _, p in _members(base)]
+
+
+def _members(base: Path) -> list[tuple[int, Path]]:
     pat = re.compile(rf"^{re.escape(base.name)}(\d+)$")
-    rest = [(int(m.group(1)), p) for p in base.parent.iterdir()
-            if p.is_file() and (m := pat.match(p.name))]
-    return [base] + [p for _, p in sorted(rest)]
+    return sorted((int(m.group(1)), p) for p in base.parent.iterdir()
+                  if p.is_file() and (m := pat.match(p.name)))
+
+
+def family_gaps(path: str | os.PathLike) -> list[str]:
+    """Names of the continuation files missing from a family's numbering.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The base file of the family.
+
+    Returns
+    -------
+    list of str
+        E.g. ``["d3plot01"]`` for a family of ``d3plot`` and ``d3plot02``: states are missing
+        there (the fill time and the breathing move); empty when the numbering is contiguous.
+    """
+    base = Path(path)
+    members = _members(base)
+    if not members:
+        return []
+    have = {n for n, _ in members}
+    width = max(2, min(len(p.name) - len(base.name) for _, p in members))
+    return [f"{base.name}{n:0{width}d}" for n in range(1, max(have)) if n not in have]
+
+
+def is_d3plot_base(path: str | os.PathLike) -> bool:
+    """Whether a file is the first file of a d3plot family, by name or by its header.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A file of a run directory.
+
+    Returns
+    -------
+    bool
+        True for ``d3plot``, ``<name>.d3plot`` and any file whose control words say
+        "d3plot" (file type 1, at least one node), as LS-DYNA's ``d3plot=NAME`` writes.
+    """
+    p = Path(path)
+    if D3PLOT_NAME.match(p.name):
+        return True
+    try:
+        if p.stat().st_size < 256:
+            return False
+        with open(p, "rb") as fh:
+            head = fh.read(256)
+    except OSError:
+        return False
+    words = np.frombuffer(head[:256], dtype="<i4")
+    words8 = np.frombuffer(head[:256], dtype="<i8")
+    # control word 11 is the file type (1 = d3plot), word 14 the release as a float
+    if not (words[11] == 1 or words8[11] == 1):
+        return False
+    lasso_dyna()
+    from lasso.dyna.d3plot_header import D3plotFiletype, D3plotHeader
+
+    try:
+        header = D3plotHeader().load_file(str(p))
+    except Exception:
+        return False
+    return header.filetype == D3plotFiletype.D3PLOT and int(header.n_nodes) > 0
 
 
 def _sniff(path: Path) -> None:
@@ -151,7 +241,14 @@ def _open(path: Path, **kw):
                         f"({type(err).__name__}: {err}).") from err
 
 
-def _parts(d) -> tuple[NDArray[np.int64], list[str]]:
+def _parts(d) -> tuple[NDArray[np.int64], list[str], str]:
+    """Part ids (user numbering), their titles, and a note when the mapping is uncertain.
+
+    The part-title section numbers its titles either by user part id or by ordinal (1..n in
+    input order; seen in an R14.1 family whose parts are 1, 2, 3, 6, 8, ...). Titles are
+    mapped by value only when the title ids and the part ids are the same set, else by
+    position when the counts agree (said so), else by value where they match (said so).
+    """
     a = d.arrays
     if "part_ids" in a:
         ids = np.asarray(a["part_ids"], dtype=np.int64)
@@ -161,11 +258,28 @@ def _parts(d) -> tuple[NDArray[np.int64], list[str]]:
         ids = np.arange(1, d.header.n_parts + 1, dtype=np.int64)
     titles_raw = a.get("part_titles")
     titles = [""] * len(ids)
+    note = ""
     if titles_raw is not None and "part_titles_ids" in a:
-        by_id = {int(i): (t.decode("latin-1") if isinstance(t, bytes) else str(t)).strip()
-                 for i, t in zip(a["part_titles_ids"], titles_raw, strict=False)}
-        titles = [by_id.get(int(i), "") for i in ids]
-    return ids, titles
+        tids = [int(i) for i in np.asarray(a["part_titles_ids"]).reshape(-1)]
+        texts = [(t.decode("latin-1") if isinstance(t, bytes) else str(t)).strip()
+                 for t in titles_raw]
+        by_id = dict(zip(tids, texts, strict=False))
+        if set(tids) == {int(i) for i in ids}:
+            titles = [by_id.get(int(i), "") for i in ids]
+        elif len(tids) == len(ids) and tids == list(range(1, len(ids) + 1)):
+            titles = texts[: len(ids)]
+            note = ("the part-title section numbers the parts by ordinal (1.." f"{len(ids)}"
+                    ") while the part ids are "
+                    + ", ".join(str(int(i)) for i in ids[:12])
+                    + ("..." if len(ids) > 12 else "")
+                    + "; titles mapped by position (input order)")
+        else:
+            titles = [by_id.get(int(i), "") for i in ids]
+            note = ("the part-title ids (" + ", ".join(map(str, tids[:12]))
+                    + ") are neither the part ids nor their ordinals; titles mapped by "
+                    "value where they match, the others untitled: the part titles are "
+                    "uncertain (name the canopy parts by id)")
+    return ids, titles, note
 
 
 def _state_layout(d, files: Sequence[Path]) -> tuple[int, list[str]]:
@@ -224,7 +338,13 @@ def inspect_d3plot(path: str | os.PathLike) -> D3plotInfo:
     d = _open(p, buffered_reading=True, state_filter={0},
               state_array_filter=["timesteps"]) if _has_states(p) else _open(p)
     n_states = _state_layout(d, d3plot_family(p))[0] if d.n_timesteps else 0
-    ids, titles = _parts(d)
+    ids, titles, title_note = _parts(d)
+    notes = [f"{p.name}: {title_note}"] if title_note else []
+    gaps = family_gaps(p)
+    if gaps:
+        shown = ", ".join(gaps[:6]) + (f" and {len(gaps) - 6} more" if len(gaps) > 6 else "")
+        notes.append(f"{p.name}: the family numbering is not contiguous ({shown} missing): "
+                     "states are missing, so the fill time and the breathing move")
     pidx = np.asarray(d.arrays.get("element_shell_part_indexes", np.zeros(0)), dtype=np.int64)
     counts = np.bincount(pidx, minlength=len(ids)) if pidx.size else np.zeros(len(ids), int)
     h = d.header
@@ -233,7 +353,8 @@ def inspect_d3plot(path: str | os.PathLike) -> D3plotInfo:
         precision="double" if h.wordsize == 8 else "single", n_nodes=int(h.n_nodes),
         n_shells=int(h.n_shells), n_solids=int(h.n_solids), n_beams=int(h.n_beams),
         parts=tuple((int(i), t, int(c)) for i, t, c in zip(ids, titles, counts, strict=False)),
-        has_coordinates=bool(h.has_node_displacement), title=str(h.title).strip())
+        has_coordinates=bool(h.has_node_displacement), title=str(h.title).strip(),
+        notes=tuple(notes))
 
 
 def _has_states(path: Path) -> bool:
@@ -336,7 +457,7 @@ def d3plot_area(path: str | os.PathLike, *, axis: Sequence[float] = (0.0, 0.0, 1
                 state_array_filter=["timesteps"])
     conn = np.asarray(geo.arrays["element_shell_node_indexes"], dtype=np.int64)
     pidx = np.asarray(geo.arrays["element_shell_part_indexes"], dtype=np.int64)
-    ids, _ = _parts(geo)
+    ids = _parts(geo)[0]
     mat = geo.arrays.get("part_material_type")
     rigid = [int(i) for i, m in zip(ids, mat, strict=False) if int(m) == _RIGID_MATERIAL] \
         if mat is not None else []
@@ -344,6 +465,11 @@ def d3plot_area(path: str | os.PathLike, *, axis: Sequence[float] = (0.0, 0.0, 1
                                        rigid=rigid)
     mask = np.isin(ids[pidx], np.array(chosen))
     shells = conn[mask]
+    for msg in info.notes:
+        if warn:
+            warnings.warn(msg, stacklevel=2)
+        if notes is not None:
+            notes.append(msg)
     found = _state_layout(geo, info.files)[1]
     if found:
         msg = (f"{p}: truncated d3plot family: {'; '.join(found)}; the {info.n_states} "

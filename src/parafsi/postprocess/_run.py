@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -23,7 +24,7 @@ from .._exceptions import ParameterError, ReadError
 from ._area import DEFAULT_RESOLUTION
 from ._ascii import ASCII_FORMATS, read_ascii
 from ._binout import BINOUT_NAME, is_lsda, read_binout
-from ._d3plot import AreaHistory, d3plot_area
+from ._d3plot import D3PLOT_NAME, AreaHistory, d3plot_area, is_d3plot_base
 from ._forces import find_force
 from ._history import TimeHistory
 from ._native import NATIVE_RESULT, read_native
@@ -82,7 +83,7 @@ register_format(ResultFormat(name="embedded", kind="native",
                              matches=lambda p: p.name == NATIVE_RESULT,
                              description="embedded-model header and SI history"))
 register_format(ResultFormat(name="d3plot", kind="d3plot",
-                             matches=lambda p: p.name in ("d3plot", "d3plot.fz"),
+                             matches=lambda p: bool(D3PLOT_NAME.match(p.name)),
                              description="state geometry: canopy projected area"))
 register_format(ResultFormat(name="binout", kind="binout",
                              matches=lambda p: bool(BINOUT_NAME.match(p.name)),
@@ -96,9 +97,15 @@ register_format(ResultFormat(name="log", kind="log",
                              description="d3hsp, messag/mesNNNN, stdout: termination status"))
 
 
-def detect_files(run_dir: Path) -> dict[str, list[Path]]:
-    """Files of ``run_dir`` by registered format."""
+def detect_files(run_dir: Path, unmatched: list[Path] | None = None
+                 ) -> dict[str, list[Path]]:
+    """Files of ``run_dir`` by registered format.
+
+    A file no format recognises by name is sniffed for a d3plot header (a family written
+    under another base name with LS-DYNA's ``d3plot=NAME``); the rest go to ``unmatched``.
+    """
     found: dict[str, list[Path]] = {}
+    rest: list[Path] = []
     for p in sorted(run_dir.iterdir()):
         if not p.is_file():
             continue
@@ -106,6 +113,17 @@ def detect_files(run_dir: Path) -> dict[str, list[Path]]:
             if fmt.matches(p):
                 found.setdefault(fmt.name, []).append(p)
                 break
+        else:
+            rest.append(p)
+    bases = list(found.get("d3plot", []))
+    for p in rest:
+        if any(p.name.startswith(b.name) and p.name[len(b.name):].isdigit() for b in bases):
+            continue  # a continuation file of a family
+        if is_d3plot_base(p):
+            found.setdefault("d3plot", []).append(p)
+            bases.append(p)
+        elif unmatched is not None:
+            unmatched.append(p)
     return found
 
 
@@ -175,7 +193,8 @@ def read_run(path: str | os.PathLike, *, unit_system: str | None = None,
     run_dir = p if p.is_dir() else p.parent
     if not run_dir.is_dir():
         raise ReadError(f"{str(p)!r}: no such run directory.")
-    files = detect_files(run_dir)
+    unmatched: list[Path] = []
+    files = detect_files(run_dir, unmatched)
     problems: list[str] = []
     case, _doc = _read_case(run_dir, problems)
     if "embedded" in files:
@@ -186,7 +205,25 @@ def read_run(path: str | os.PathLike, *, unit_system: str | None = None,
                         f"{', '.join(sorted(ASCII_FORMATS))}, d3hsp/messag/stdout and "
                         f"{NATIVE_RESULT}).")
     return _read_lsdyna(run_dir, files, case, _doc or {}, problems, unit_system=unit_system,
-                        axis=axis, parts=parts, resolution=resolution, progress=progress)
+                        axis=axis, parts=parts, resolution=resolution, progress=progress,
+                        unread=_unread_note(unmatched))
+
+
+#: Files of a run directory that are inputs or bookkeeping, never results.
+_NOT_RESULTS = re.compile(r"^(case\.json|manifest\.csv|.*\.(k|key|dyn|inc|json|sbatch|sh|"
+                          r"csv|png|txt|md)|status\.out|.*\.actunits|d3dump\d*|runrsf\d*|"
+                          r"d3full\d*|adptmp|scr\d+|bg_switch|kill_by_pid|load_profile\.csv|"
+                          r"cont_profile.*|\..*)$", re.I)
+
+
+def _unread_note(unmatched: list[Path]) -> str:
+    """A note naming the result files parafsi does not read (never a silent skip)."""
+    names = [p.name + (" (LSDA)" if is_lsda(p) else "") for p in unmatched
+             if not _NOT_RESULTS.match(p.name)]
+    if not names:
+        return ""
+    shown = ", ".join(names[:12]) + (f" and {len(names) - 12} more" if len(names) > 12 else "")
+    return f"files not read by parafsi (no reader for them): {shown}"
 
 
 def _read_embedded(run_dir: Path, case, problems: list[str]) -> RunResult:
@@ -268,9 +305,9 @@ def _read_histories(run_dir: Path, files: dict[str, list[Path]], units, problems
 
 
 def _read_lsdyna(run_dir: Path, files: dict[str, list[Path]], case, doc: dict,
-                 problems: list[str], *, unit_system, axis, parts, resolution, progress
-                 ) -> RunResult:
-    notes: list[str] = []       # informational
+                 problems: list[str], *, unit_system, axis, parts, resolution, progress,
+                 unread: str = "") -> RunResult:
+    notes: list[str] = [unread] if unread else []       # informational
     oddities: list[str] = []    # assumptions and recoverable file defects: also warned
     missing: list[str] = []
     read: dict[str, str] = {}
@@ -299,6 +336,11 @@ def _read_lsdyna(run_dir: Path, files: dict[str, list[Path]], case, doc: dict,
     notes.extend(skipped)
     area: AreaHistory | None = None
     if "d3plot" in files:
+        fams = sorted(files["d3plot"], key=lambda f: (f.name != "d3plot", f.name))
+        if len(fams) > 1:
+            notes.append(f"{len(fams)} d3plot families ({', '.join(f.name for f in fams)}); "
+                         f"{fams[0].name} was read")
+        files["d3plot"] = fams
         case_parts = [int(v) for k, v in deck_ids.items()
                       if k in ("part_disk", "part_band", "part_canopy")] or None
         try:
