@@ -110,7 +110,7 @@ def test_part_titles_by_value_or_by_ordinal(tmp_path, title_ids):
     from parafsi.postprocess import UNIT_SYSTEMS, d3plot_area, inspect_d3plot
 
     xyz, shells, pidx, exact = _three_parts()
-    # parts 1 = payload?  No: user ids 1, 2, 6 with titles in input order
+    # user part ids 1, 2, 6; the title section numbers them by value or by ordinal
     p = W.d3plot(tmp_path / "d3plot", [xyz, xyz], shells, [0.0, 1.0], part_index=pidx,
                  part_ids=(1, 2, 6), titles=("disk", "band", "payload box"),
                  title_ids=title_ids)
@@ -149,7 +149,7 @@ def test_d3plot_under_another_base_name_and_family_gap(tmp_path):
 
     from .meshes import disk_with_vent
 
-    xyz, shells, exact = disk_with_vent(radius=1.0, vent=0.1)
+    xyz, shells, _ = disk_with_vent(radius=1.0, vent=0.1)
     states = [xyz * s for s in np.linspace(0.2, 1.0, 30)]
     for name in ("iter3.d3plot", "result"):
         d = tmp_path / name.replace(".", "_")
