@@ -177,3 +177,25 @@ def test_unread_files_are_listed(tmp_path):
     run = read_run(tmp_path)
     note = next(n for n in run.notes if "not read by parafsi" in n)
     assert "mystery_database (LSDA)" in note
+
+
+# --- forces in a local frame --------------------------------------------------------------
+
+def test_local_frame_secforc_gives_the_magnitude_only(tmp_path):
+    from parafsi.postprocess import read_run
+
+    t = np.linspace(0.0, 0.1, 11)
+    n = t.size
+    # the section's components in the payload's rotating frame: the deck -Z force appears
+    # along the body's +x; its magnitude is frame independent
+    f = np.column_stack([np.linspace(0, 100, n), np.zeros(n), np.zeros(n)])
+    sec = {1: {"f": f, "m": np.zeros((n, 3)), "c": np.zeros((n, 3)), "area": np.ones(n)}}
+    path = W.secforc(tmp_path / "secforc", t, sec, titles={1: "riser cut"})
+    text = path.read_text().replace("global system   ", "rb ID =      5  ")
+    path.write_text(text)
+    W.messag(tmp_path / "messag", end="normal", endtim=0.1, last_t=0.1)
+    run = read_run(tmp_path, unit_system="kg-m-s")
+    assert "local frame of rigid body 5" in run.force_source
+    assert "canopy_force_z_n" not in run.series
+    assert np.allclose(run.get("opening_force_n").values, f[:, 0])
+    assert any("magnitudes only" in m for m in run.missing)

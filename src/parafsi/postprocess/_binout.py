@@ -209,10 +209,34 @@ def _read_branch(b, path: tuple[str, ...], first: Path):
         width = len(text) // max(len(lids), 1) if len(lids) else 0
         for k, lid in enumerate(lids):
             legend[int(lid)] = text[k * width:(k + 1) * width].strip() if width else ""
+    meta: dict[str, object] = {"branch": branch, "files": [str(first)]}
+    frames = _frames(meta_vals, ids)
+    if frames:
+        meta["frames"] = frames
     hist = TimeHistory(file_type=top if branch not in ("elout/beam", "jntforc/joints")
                        else _ASCII_EQUIVALENT[branch], path=first, backend="binout",
                        time=time, channels=channels, legend=legend,
                        title=str(meta_vals.get("title", "")).strip(),
                        version=str(meta_vals.get("version", "")).strip(),
-                       meta={"branch": branch, "files": [str(first)]})
+                       meta=meta)
     yield branch, hist
+
+
+#: binout metadata of a local output frame per entity -> the ASCII file's frame label.
+_FRAME_VARS = (("rigidbody", "rb ID"), ("accelerometer", "ac ID"),
+               ("coordinate_system", "cs ID"))
+
+
+def _frames(meta_vals: dict[str, object], ids: np.ndarray) -> dict[int, str]:
+    """Entity id -> frame label (``rb ID = 5``) for entities written in a local frame."""
+    out: dict[int, str] = {}
+    for var, label in _FRAME_VARS:
+        if var not in meta_vals:
+            continue
+        vals = np.asarray(meta_vals[var]).reshape(-1)
+        if vals.size != ids.size or vals.dtype.kind not in "iuf":
+            continue
+        for i, v in zip(ids, vals, strict=True):
+            if int(v) != 0 and int(i) not in out:
+                out[int(i)] = f"{label} = {int(v)}"
+    return out

@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 from ._history import TimeHistory
 
-__all__ = ["FORCE_SOURCES", "ForceData", "find_force"]
+__all__ = ["FORCE_SOURCES", "ForceData", "find_force", "local_frame"]
 
 _LINE_TITLE = re.compile(r"line|riser|confluence|suspension|bridle|cut", re.I)
 
@@ -121,12 +121,52 @@ def _from_secforc(h: dict[str, TimeHistory], ctx: dict) -> ForceData | None:
         v = s.channel(name).values
         return v[:, k] if v.ndim == 2 else v
 
+    sid = int(ids[k]) if ids is not None else 1
+    frame = local_frame(s, sid)
+    if frame:
+        # components in a moving (or unknown) local frame are not deck-frame vectors: the
+        # orientation history of that body is not in secforc, so only the magnitude is used
+        return ForceData(time_s=s.time, opening_n=np.abs(col("total_force")), vector_n=None,
+                         source=f"{s.path.name}: total_force of section {sid} ({why}); "
+                                f"components in the local frame of {frame} withheld "
+                                "(magnitude only)")
     vec = np.stack([col("x_force"), col("y_force"), col("z_force")], axis=1)
     vec, flipped = _orient(vec, ctx["axis"])
-    sid = int(ids[k]) if ids is not None else 1
     return ForceData(time_s=s.time, opening_n=np.abs(col("total_force")), vector_n=vec,
                      source=f"{s.path.name}: total_force of section {sid} ({why})"
                             + ("; sign flipped to point downstream" if flipped else ""))
+
+
+_LOCAL = re.compile(r"^\s*(?P<kind>rb|ac|cs|cid)\s*id\s*=\s*(?P<id>\d+)", re.I)
+_FRAME_KIND = {"rb": "rigid body", "ac": "accelerometer", "cs": "coordinate system",
+               "cid": "coordinate system"}
+
+
+def local_frame(h: TimeHistory, entity: int) -> str:
+    """The local frame a database writes ``entity``'s components in ('' for the deck frame).
+
+    Parameters
+    ----------
+    h : TimeHistory
+        A database with ``meta["frames"]`` (entity id -> frame label as printed: ``global
+        system``, ``rb ID = 5``, ``ac ID = 3``; binout's rigidbody / accelerometer /
+        coordinate_system ids give the same labels).
+    entity : int
+        The entity (section) id.
+
+    Returns
+    -------
+    str
+        ``"rigid body 5"``, ``"accelerometer 3"``, ``"coordinate system 2"``, or '' when the
+        components are in the global (deck) frame or no frame is recorded.
+    """
+    label = str(h.meta.get("frames", {}).get(int(entity), "")).strip()
+    if not label or label.lower().startswith("global"):
+        return ""
+    m = _LOCAL.match(label)
+    if m:
+        return f"{_FRAME_KIND[m.group('kind').lower()]} {m.group('id')}"
+    return f"the frame {label!r}"
 
 
 def _line_factor(ctx: dict, n_elements: int) -> tuple[float, str]:
