@@ -243,7 +243,7 @@ def test_corrupted_line_names_file_and_line(tmp_path):
 @pytest.mark.parametrize(("content", "match"), [
     (b"", r"empty file \(0 bytes\)"),
     (b"\n  \n", "empty file"),
-    ("\n".join(W.header()).encode(), "no spcforc records found after the header"),
+    ("\n".join(W.header()).encode(), "spcforc holds only its header lines"),
     ("\n".join([*W.header(), "{BEGIN LEGEND", " Entity #   Title", "   1  a"]).encode(),
      r"legend block opened but never closed"),
 ])

@@ -199,3 +199,67 @@ def test_local_frame_secforc_gives_the_magnitude_only(tmp_path):
     assert "canopy_force_z_n" not in run.series
     assert np.allclose(run.get("opening_force_n").values, f[:, 0])
     assert any("magnitudes only" in m for m in run.missing)
+
+
+# --- channel dimensions, empty databases, dbfsi without titles ------------------------------
+
+def test_every_channel_has_a_dimension_or_the_model_units_flag(tmp_path):
+    from parafsi.postprocess import UNIT_SYSTEMS
+
+    lines = W.header() + W.legend({1: "canopy"})
+    for t in (0.0, 1.0):
+        lines += ["", f" time ={W.e(t, 13, 4)}",
+                  f" mat.#={1:5d}             inten={W.e(5.0, 13, 4)}     kinen="
+                  f"{W.e(7.0, 13, 4)}",
+                  f" total_kinetic_energy={W.e(7.0, 13, 4)}     xyzzy={W.e(3.0, 13, 4)}"]
+    h = read_ascii(W.write(tmp_path / "matsum", lines))
+    si = h.to_si(UNIT_SYSTEMS["g-mm-ms"])
+    ke = si.channel("kinetic_energy").column(1)
+    assert np.allclose(si.channel("total_kinetic_energy").column(1), ke)   # both converted
+    assert ke[0] == pytest.approx(7.0e-3)
+    raw = si.channel("xyzzy")
+    assert raw.model_units and raw.column(1)[0] == 3.0
+    assert si.meta["model_units_channels"] == ["xyzzy"]
+    assert not si.channel("kinetic_energy").model_units
+
+
+@pytest.mark.parametrize(("name", "dim"), [
+    ("total_kinetic_energy", "energy"), ("ICV_Volume", "volume"), ("ICV_Pressure", "pressure"),
+    ("ICVI_Area", "area"), ("axial_force", "force"), ("x_moment", "moment"),
+    ("energy_ratio", "dimensionless"), ("rx_displacement", "angle"), ("sig_xx", "pressure"),
+    ("mass_flow_rate_in", "mass_rate"), ("ICVI_flow_rate", "unknown"), ("values", "unknown")])
+def test_dimension_table(name, dim):
+    from parafsi.postprocess._channels import dimension_of
+
+    assert dimension_of(name) == dim
+
+
+def test_real_binout_channels_have_dimensions(shared_fixtures):
+    from parafsi.postprocess import read_binout
+
+    for rel in ("scheckmate__test_fe_simulation/binout",
+                "ansys__example-data/result_files/binout/binout_glstat"):
+        for name, h in read_binout(shared_fixtures / rel).items():
+            unknown = {n for n, c in h.channels.items() if c.dimension == "unknown"}
+            # curve values and solid yield flags have no dimension parafsi can know
+            assert unknown <= {"values", "yield"}, (name, unknown)
+
+
+def test_header_only_database_is_a_note_and_dbfsi_without_titles_is_said(tmp_path):
+    from parafsi.postprocess import read_run
+
+    t = np.linspace(0.0, 0.1, 11)
+    W.spcforc(tmp_path / "spcforc", t, {7: np.column_stack([np.zeros(11), np.zeros(11),
+                                                             -np.linspace(0, 9, 11)])})
+    W.write(tmp_path / "jntforc", W.header())
+    rows = [f"{1:10d}" + "".join(W.e(v, 14, 4) for v in (1.0, 0.0, 0.0, 5.0, 0.0))
+            for _ in t]
+    W.write(tmp_path / "dbfsi", ["     Fluid-structure interaction output",
+                                 "     Number of surfaces:         1", "", *rows])
+    W.messag(tmp_path / "messag", end="normal", endtim=0.1, last_t=0.1)
+    run = read_run(tmp_path, unit_system="kg-m-s")
+    assert not any("jntforc" in p for p in run.problems)
+    assert any("jntforc holds only its header" in n for n in run.notes)
+    assert any("column-title" in p for p in run.problems)
+    assert any("dbfsi present but not readable" in n and "spcforc" in n for n in run.notes)
+    assert run.force_source.startswith("spcforc")

@@ -42,10 +42,11 @@ from pathlib import Path
 import numpy as np
 
 from .._exceptions import ReadError
+from ._channels import dimension_of
 from ._history import Channel, TimeHistory
 from ._numbers import NUMBER_PATTERN, parse_numbers, to_float
 
-__all__ = ["ASCII_FORMATS", "AsciiFormat", "read_ascii", "register_ascii_format"]
+__all__ = ["ASCII_FORMATS", "AsciiFormat", "EmptyDatabase", "read_ascii", "register_ascii_format"]
 
 _NUM = NUMBER_PATTERN
 _FIRST_NUM = re.compile(_NUM)
@@ -147,6 +148,10 @@ def read_ascii(path: str | os.PathLike, *, file_type: str | None = None,
 
 # ---------------------------------------------------------------------------------------
 # shared machinery
+
+
+class EmptyDatabase(ReadError):
+    """A database file that holds only its header lines (requested, nothing written)."""
 
 
 class _Truncated(Exception):
@@ -266,14 +271,16 @@ class _Records:
     def build(self) -> TimeHistory:
         src = self.src
         if not self.times:
-            raise ReadError(f"{src.path} line {src.last + 1}: no {src.fmt.name} records "
-                            "found after the header.")
+            raise EmptyDatabase(f"{src.path}: {src.fmt.name} holds only its header lines "
+                                f"({src.last + 1} lines, no record): nothing to read.")
         if src.overflow:
             src.notes.append(f"{src.path}: {src.overflow} overflowed fields (asterisks) "
                              "read as NaN.")
         channels = {}
         n = len(self.times)
         for name, dim in self.dims.items():
+            if dim == "unknown":
+                dim = dimension_of(name)
             ids: list[int | None] = []
             seen: set[int | None] = set()
             for rec in self.data:
@@ -714,7 +721,14 @@ def _parse_columns(src: _Source) -> TimeHistory:
                 state["collect"] = True
             rows.append(tokens)
             return
-        if not rows or low.startswith(("fluid-structure", "number of")):
+        if low.startswith(("fluid-structure", "number of")):
+            return
+        if not rows:
+            if _FIRST_NUM.match(low):
+                raise ReadError(f"{src.path} line {i + 1}: data row before any column-title "
+                                f"line (the {fmt.name} title lines, e.g. 'id p fx fy fz mout', "
+                                "are missing), so its values cannot be mapped to quantities; "
+                                "the file is not used.")
             return
         state["collect"] = False
         values = src.numbers(i, line)

@@ -18,6 +18,7 @@ import numpy as np
 
 from .._exceptions import ReadError
 from ._ascii import ASCII_FORMATS
+from ._channels import dimension_of
 from ._history import Channel, TimeHistory
 from ._lasso import lasso_dyna
 
@@ -189,7 +190,7 @@ def _read_branch(b, path: tuple[str, ...], first: Path):
                 col_ids = np.asarray(meta_vals[var], dtype=np.int64).reshape(-1)
         if arr.ndim == 1 and col_ids.size == 1:
             arr = arr[:, None]
-        dim = dims.get(cname, "unknown")
+        dim = dims.get(cname) or dimension_of(cname)
         if arr.ndim == 1:
             channels[cname] = Channel(values=arr, ids=None, dimension=dim)
         elif top == "rcforc" and side.size == arr.shape[1]:

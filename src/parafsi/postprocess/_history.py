@@ -29,16 +29,21 @@ class Channel:
     Parameters
     ----------
     values : ndarray, shape (n_times,) or (n_times, n_ids)
-        Values in the units of :attr:`TimeHistory.unit_system` (model units when None).
+        Values in the units of :attr:`TimeHistory.unit_system` (model units when None, or
+        when ``model_units`` is True).
     ids : ndarray of int or None
         Entity ids of the columns (None for a global quantity).
     dimension : str
         Physical dimension, a key of :data:`parafsi.postprocess.DIMENSIONS`.
+    model_units : bool, default: False
+        True for a channel of ``unknown`` dimension in a history converted to SI: its values
+        are still in the deck's units (never scaled, never to be read as SI).
     """
 
     values: NDArray[np.float64]
     ids: NDArray[np.int64] | None
     dimension: str
+    model_units: bool = False
 
     def column(self, entity_id: int) -> NDArray[np.float64]:
         """Values of one entity (ReadError naming the known ids when absent)."""
@@ -102,7 +107,11 @@ class TimeHistory:
                             f"Available: {', '.join(sorted(self.channels)) or 'none'}.") from err
 
     def to_si(self, units: UnitSystem) -> TimeHistory:
-        """A copy with time and every channel converted from ``units`` to SI."""
+        """A copy with time and every channel converted from ``units`` to SI.
+
+        A channel of ``unknown`` dimension cannot be converted: it is kept in model units
+        with ``model_units=True`` and listed in ``meta["model_units_channels"]``.
+        """
         if self.unit_system is not None:
             raise ReadError(f"{self.path}: {self.file_type} is already in "
                             f"{self.unit_system}; convert model units only once.")
@@ -111,7 +120,14 @@ class TimeHistory:
             if ch.dimension not in DIMENSIONS:
                 raise ReadError(f"{self.path}: quantity {name!r} has unknown dimension "
                                 f"{ch.dimension!r}.")
+            if ch.dimension == "unknown":
+                channels[name] = dataclasses.replace(ch, model_units=True)
+                continue
             channels[name] = dataclasses.replace(ch, values=ch.values * units.factor(
                 ch.dimension))
+        meta = dict(self.meta)
+        raw = sorted(n for n, c in channels.items() if c.model_units)
+        if raw:
+            meta["model_units_channels"] = raw
         return dataclasses.replace(self, time=self.time * units.factor("time"),
-                                   channels=channels, unit_system="SI")
+                                   channels=channels, unit_system="SI", meta=meta)

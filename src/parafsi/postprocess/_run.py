@@ -22,7 +22,7 @@ import numpy as np
 
 from .._exceptions import ParameterError, ReadError
 from ._area import DEFAULT_RESOLUTION
-from ._ascii import ASCII_FORMATS, read_ascii
+from ._ascii import ASCII_FORMATS, EmptyDatabase, read_ascii
 from ._binout import BINOUT_NAME, is_lsda, read_binout
 from ._d3plot import D3PLOT_NAME, AreaHistory, d3plot_area, is_d3plot_base
 from ._forces import find_force
@@ -291,17 +291,32 @@ def _read_histories(run_dir: Path, files: dict[str, list[Path]], units, problems
             except ReadError as err:
                 problems.append(str(err))
     for name in ASCII_FORMATS:
-        for f in files.get(name, []):
-            if name in out:
-                notes.append(f"{f.name} also present; the binout {name} was used (full "
-                             "precision)")
-                continue
-            try:
-                out[name] = read_ascii(f, notes=oddities, warn=False).to_si(units)
-                read[name] = f.name
-            except ReadError as err:
-                problems.append(str(err))
+        _ascii_history(name, files, out, units, problems, notes, oddities, read)
+    for name, h in out.items():
+        raw = h.meta.get("model_units_channels")
+        if raw:
+            notes.append(f"{name}: {len(raw)} channel(s) of unknown dimension kept in model "
+                         f"units (flag model_units, not SI): {', '.join(raw[:8])}"
+                         + ("..." if len(raw) > 8 else ""))
     return out
+
+
+def _ascii_history(name: str, files: dict[str, list[Path]], out: dict[str, TimeHistory],
+                   units, problems: list[str], notes: list[str], oddities: list[str],
+                   read: dict[str, str]) -> None:
+    for f in files.get(name, []):
+        if name in out:
+            notes.append(f"{f.name} also present; the binout {name} was used (full "
+                         "precision)")
+            continue
+        try:
+            out[name] = read_ascii(f, notes=oddities, warn=False).to_si(units)
+            read[name] = f.name
+        except EmptyDatabase as err:
+            # requested in the deck but nothing written yet (or never): not a defect
+            notes.append(str(err))
+        except ReadError as err:
+            problems.append(str(err))
 
 
 def _read_lsdyna(run_dir: Path, files: dict[str, list[Path]], case, doc: dict,
@@ -334,6 +349,13 @@ def _read_lsdyna(run_dir: Path, files: dict[str, list[Path]], case, doc: dict,
     deck_ids = deck.get("ids") if isinstance(deck.get("ids"), dict) else {}
     force, skipped = find_force(histories, case=case, axis=ax, deck_ids=deck_ids)
     notes.extend(skipped)
+    unusable = [n for n in ("dbfsi", "secforc", "elout", "sbtout", "jntforc", "spcforc",
+                            "rbdout") if n in files and n not in histories
+                and any(str(f) in p for f in files[n] for p in problems)]
+    if unusable:
+        used = force.source.split(":")[0] if force is not None else "no file"
+        notes.append(f"{', '.join(unusable)} present but not readable (see the problems), so "
+                     f"not used for the force: the force comes from {used}")
     area: AreaHistory | None = None
     if "d3plot" in files:
         fams = sorted(files["d3plot"], key=lambda f: (f.name != "d3plot", f.name))
