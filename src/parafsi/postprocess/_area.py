@@ -126,6 +126,32 @@ def _basis(axis: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64], N
     return e1, e2, u
 
 
+def check_resolution(resolution: object, where: str = "projected_area") -> int:
+    """The raster resolution, checked: an integer in [8, 32768] pixels.
+
+    Parameters
+    ----------
+    resolution : object
+        The value given.
+    where : str, default: "projected_area"
+        Name of the caller or option for the message (``--resolution``).
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ParameterError
+        Not an integer in the range.
+    """
+    if (isinstance(resolution, bool) or not isinstance(resolution, (int, np.integer))
+            or not 8 <= resolution <= _MAX_RESOLUTION):
+        raise ParameterError(f"{where}: 'resolution' must be an integer in "
+                             f"[8, {_MAX_RESOLUTION}] pixels. Got {resolution!r} instead.")
+    return int(resolution)
+
+
 def projected_area(coordinates: ArrayLike, shells: ArrayLike, *,
                    axis: ArrayLike = (0.0, 0.0, 1.0), alive: ArrayLike | None = None,
                    resolution: int = DEFAULT_RESOLUTION,
@@ -163,10 +189,7 @@ def projected_area(coordinates: ArrayLike, shells: ArrayLike, *,
     >>> abs(pa.area_m2[0] - 1.0) <= pa.error_bound_m2[0]
     True
     """
-    if (isinstance(resolution, bool) or not isinstance(resolution, (int, np.integer))
-            or not 8 <= resolution <= _MAX_RESOLUTION):
-        raise ParameterError(f"projected_area: 'resolution' must be an integer in "
-                             f"[8, {_MAX_RESOLUTION}] pixels. Got {resolution!r} instead.")
+    check_resolution(resolution, "projected_area")
     xyz = np.asarray(coordinates, dtype=float)
     single = xyz.ndim == 2
     if single:

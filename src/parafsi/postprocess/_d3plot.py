@@ -455,6 +455,12 @@ def d3plot_area(path: str | os.PathLike, *, axis: Sequence[float] = (0.0, 0.0, 1
         raise ReadError(f"{p}: the d3plot holds the geometry only (no state).")
     geo = _open(p, buffered_reading=True, state_filter={0},
                 state_array_filter=["timesteps"])
+    missing = [k for k in ("element_shell_node_indexes", "element_shell_part_indexes")
+               if k not in geo.arrays]
+    if missing:
+        raise ReadError(f"{p}: the geometry section is incomplete (no {', '.join(missing)}; "
+                        f"the file is {p.stat().st_size} bytes, a truncated or damaged "
+                        "header/geometry), so no projected area can be computed.")
     conn = np.asarray(geo.arrays["element_shell_node_indexes"], dtype=np.int64)
     pidx = np.asarray(geo.arrays["element_shell_part_indexes"], dtype=np.int64)
     ids = _parts(geo)[0]

@@ -21,12 +21,13 @@ from typing import Any
 import numpy as np
 
 from .._exceptions import ParameterError, ReadError
-from ._area import DEFAULT_RESOLUTION
+from ._area import DEFAULT_RESOLUTION, check_resolution
 from ._ascii import ASCII_FORMATS, EmptyDatabase, read_ascii
 from ._binout import BINOUT_NAME, is_lsda, read_binout
 from ._d3plot import D3PLOT_NAME, AreaHistory, d3plot_area, is_d3plot_base
 from ._forces import find_force
 from ._history import TimeHistory
+from ._lasso import lasso_notes
 from ._native import NATIVE_RESULT, read_native
 from ._result import RunResult, Series, make_series
 from ._status import _STDOUT_NAMES, read_status
@@ -152,7 +153,8 @@ def _inflow_axis(case) -> tuple[float, float, float]:
 def read_run(path: str | os.PathLike, *, unit_system: str | None = None,
              axis: Sequence[float] | None = None, parts: Sequence[int | str] | None = None,
              resolution: int = DEFAULT_RESOLUTION,
-             progress: Callable[[int, int], None] | None = None) -> RunResult:
+             progress: Callable[[int, int], None] | None = None,
+             force_unit_system: bool = False) -> RunResult:
     """Read one run directory (LS-DYNA or embedded model) into a :class:`RunResult`.
 
     Parameters
@@ -161,7 +163,8 @@ def read_run(path: str | os.PathLike, *, unit_system: str | None = None,
         The run directory (a file inside it is accepted too).
     unit_system : str, optional
         The deck's unit system when ``case.json`` does not say (``kg-m-s``, ``t-mm-s``,
-        ``kg-mm-ms``, ...); overrides ``case.json`` when given.
+        ``kg-mm-ms``, ...). When ``case.json`` declares another system the run is refused
+        (ParameterError) unless ``force_unit_system``.
     axis : sequence of 3 float, optional
         Free-stream direction for the projected area; from the case's angle of attack by
         default, +Z without a case.
@@ -173,6 +176,9 @@ def read_run(path: str | os.PathLike, *, unit_system: str | None = None,
         known, else across the largest extent of each chunk of d3plot states.
     progress : callable, optional
         ``progress(done, total)`` over the d3plot states.
+    force_unit_system : bool, default: False
+        Use ``unit_system`` even where ``case.json`` declares another one (said in the
+        notes).
 
     Returns
     -------
@@ -182,6 +188,9 @@ def read_run(path: str | os.PathLike, *, unit_system: str | None = None,
     ------
     ReadError
         The directory does not exist or holds no LS-DYNA or embedded results.
+    ParameterError
+        ``unit_system`` conflicts with ``case.json`` (without ``force_unit_system``), or
+        ``resolution`` is not an integer in [8, 32768].
 
     Examples
     --------
@@ -189,6 +198,7 @@ def read_run(path: str | os.PathLike, *, unit_system: str | None = None,
     >>> run = read_run("sweep/paper_dgb_im")               # doctest: +SKIP
     >>> run.status, run.force_source                       # doctest: +SKIP
     """
+    check_resolution(resolution, "read_run")
     p = Path(path)
     run_dir = p if p.is_dir() else p.parent
     if not run_dir.is_dir():
@@ -206,7 +216,7 @@ def read_run(path: str | os.PathLike, *, unit_system: str | None = None,
                         f"{NATIVE_RESULT}).")
     return _read_lsdyna(run_dir, files, case, _doc or {}, problems, unit_system=unit_system,
                         axis=axis, parts=parts, resolution=resolution, progress=progress,
-                        unread=_unread_note(unmatched))
+                        unread=_unread_note(unmatched), force_units=force_unit_system)
 
 
 #: Files of a run directory that are inputs or bookkeeping, never results.
@@ -260,10 +270,21 @@ def _read_embedded(run_dir: Path, case, problems: list[str]) -> RunResult:
         missing=tuple(missing))
 
 
-def _units(unit_system: str | None, doc: dict, notes: list[str]):
-    if unit_system is not None:
-        return get_unit_system(unit_system), "user"
+def _units(unit_system: str | None, doc: dict, notes: list[str], *, force: bool = False,
+           where: Path | None = None):
     name = doc.get("unit_system")
+    if unit_system is not None:
+        units = get_unit_system(unit_system)
+        if name and name != units.name:
+            if not force:
+                raise ParameterError(
+                    f"{where}: unit system conflict: case.json declares {name!r}, "
+                    f"--unit-system says {units.name!r} (rule: the deck's declared system is "
+                    "used; pass --force-unit-system to override it).")
+            notes.append(f"unit system {units.name} forced by the user; case.json declares "
+                         f"{name} (overridden)")
+            return units, "user (forced over case.json)"
+        return units, "user"
     if name:
         if name not in UNIT_SYSTEMS:
             raise ParameterError(f"case.json: unit_system {name!r} is not one parafsi reads; "
@@ -285,7 +306,9 @@ def _read_histories(run_dir: Path, files: dict[str, list[Path]], units, problems
             problems.append(f"{f}: not a binout (no LSDA header); skipped.")
         if group:
             try:
-                for name, h in read_binout(group).items():
+                with lasso_notes(notes):
+                    found = read_binout(group)
+                for name, h in found.items():
                     out[name] = h.to_si(units)
                     read[name] = f"{group[0].name} ({len(group)} binout file(s))"
             except ReadError as err:
@@ -319,14 +342,90 @@ def _ascii_history(name: str, files: dict[str, list[Path]], out: dict[str, TimeH
             problems.append(str(err))
 
 
+#: A force sample beyond this many times q S0 (plus as many payload weights) is no physics
+#: of an inflating parachute (opening-load factors are 1.2 to 3; Knacke): a spike.
+PLAUSIBLE_FORCE_FACTOR = 100.0
+#: A projected area beyond this many times S0 cannot be: the canopy's own fabric is S0.
+PLAUSIBLE_AREA_FACTOR = 1.5
+#: Without a case: a magnitude at or beyond this is a solver overflow sentinel (1e38 ...).
+SENTINEL = 1.0e30
+#: Without a case: a sample this many times the median magnitude is an isolated spike.
+SPIKE_OVER_MEDIAN = 1.0e3
+#: More implausible samples than this fraction flags the run (listed in ``missing``).
+FLAG_FRACTION = 0.05
+
+
+def _implausible(values: np.ndarray, bound: float | None) -> np.ndarray:
+    """Mask of the samples that are no physics: beyond ``bound``, else sentinels/spikes."""
+    mag = np.abs(np.asarray(values, dtype=float))
+    bad = np.isfinite(mag) & (mag >= SENTINEL)
+    if bound is not None:
+        bad |= np.isfinite(mag) & (mag > bound)
+    else:
+        ok = np.isfinite(mag) & ~bad & (mag > 0)
+        if ok.sum() >= 8:
+            med = float(np.median(mag[ok]))
+            bad |= np.isfinite(mag) & (mag > SPIKE_OVER_MEDIAN * med)
+    return bad
+
+
+def _screen(force, area, case, notes: list[str], missing: list[str]):
+    """Leave implausible force and area samples out (NaN), with a note; flag many of them."""
+    import dataclasses
+
+    if case is not None:
+        q_s0 = 0.5 * case.flow.density_kg_m3 * case.flow.speed_m_s ** 2 * case.reference_area_m2
+        weight = (case.payload.mass_kg * case.flow.gravity_m_s2
+                  if case.case.kind == "finite_mass" else 0.0)
+        f_bound = PLAUSIBLE_FORCE_FACTOR * (q_s0 + weight)
+        f_rule = (f"{PLAUSIBLE_FORCE_FACTOR:g} (q S0 + m g) = {f_bound:.4g} N")
+        a_bound = PLAUSIBLE_AREA_FACTOR * case.reference_area_m2
+        a_rule = f"{PLAUSIBLE_AREA_FACTOR:g} S0 = {a_bound:.4g} m2"
+    else:
+        f_bound = a_bound = None
+        f_rule = a_rule = (f"|x| >= {SENTINEL:g} or {SPIKE_OVER_MEDIAN:g} x the median "
+                           "(no case.json)")
+
+    def report(what: str, unit: str, t: np.ndarray, v: np.ndarray, bad: np.ndarray,
+               rule: str) -> None:
+        k = int(bad.sum())
+        worst = int(np.nanargmax(np.where(bad, np.abs(v), -np.inf)))
+        notes.append(f"{what}: {k} implausible sample(s) left out of the metrics (largest "
+                     f"{v[worst]:.4g} {unit} at t = {t[worst]:.4g} s; bound {rule})")
+        if k > FLAG_FRACTION * v.size:
+            missing.append(f"plausible {what} ({k} of {v.size} samples beyond the bound "
+                           f"{rule}: check the run)")
+
+    if force is not None:
+        bad = _implausible(force.opening_n, f_bound)
+        if force.vector_n is not None:
+            bad |= _implausible(np.linalg.norm(force.vector_n, axis=1), f_bound)
+        if bad.any():
+            report("opening force", "N", force.time_s, force.opening_n, bad, f_rule)
+            op = np.where(bad, np.nan, force.opening_n)
+            vec = None if force.vector_n is None else np.where(bad[:, None], np.nan,
+                                                               force.vector_n)
+            mom = None if force.moment_y_n_m is None else np.where(bad, np.nan,
+                                                                   force.moment_y_n_m)
+            force = dataclasses.replace(force, opening_n=op, vector_n=vec, moment_y_n_m=mom)
+    if area is not None:
+        bad = _implausible(area.area_m2, a_bound)
+        if bad.any():
+            report("projected area", "m2", area.time_s, area.area_m2, bad, a_rule)
+            area = dataclasses.replace(area, area_m2=np.where(bad, np.nan, area.area_m2))
+    return force, area
+
+
 def _read_lsdyna(run_dir: Path, files: dict[str, list[Path]], case, doc: dict,
                  problems: list[str], *, unit_system, axis, parts, resolution, progress,
-                 unread: str = "") -> RunResult:
+                 unread: str = "", force_units: bool = False) -> RunResult:
     notes: list[str] = [unread] if unread else []       # informational
     oddities: list[str] = []    # assumptions and recoverable file defects: also warned
     missing: list[str] = []
     read: dict[str, str] = {}
-    units, units_source = _units(unit_system, doc, oddities)
+    units, units_source = _units(unit_system, doc, oddities, force=force_units,
+                                 where=run_dir / "case.json")
+    notes.append(f"unit system {units.name} ({units_source})")
     tfac = units.factor("time")
     histories = _read_histories(run_dir, files, units, problems, notes, oddities, read)
     end_model = case.run.end_time_s / tfac if case else None
@@ -368,15 +467,17 @@ def _read_lsdyna(run_dir: Path, files: dict[str, list[Path]], case, doc: dict,
         try:
             pixel = (OPEN_CANOPY_EXTENT_D0 * case.geometry.nominal_diameter_m / resolution
                      if case is not None else None)
-            area = d3plot_area(files["d3plot"][0], axis=ax, units=units, parts=parts,
-                               case_parts=case_parts, resolution=resolution,
-                               pixel_size_m=pixel, progress=progress, notes=oddities,
-                               warn=False)
+            with lasso_notes(notes):
+                area = d3plot_area(files["d3plot"][0], axis=ax, units=units, parts=parts,
+                                   case_parts=case_parts, resolution=resolution,
+                                   pixel_size_m=pixel, progress=progress, notes=oddities,
+                                   warn=False)
             read["d3plot"] = f"{files['d3plot'][0].name} ({area.part_rule})"
         except ReadError as err:
             problems.append(str(err))
     else:
         missing.append("d3plot (no projected area, fill time, Dp/D0)")
+    force, area = _screen(force, area, case, notes, missing)
     # time base: the force samples, else the d3plot states
     if force is not None:
         base = force.time_s
