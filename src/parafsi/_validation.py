@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable
 from typing import Any
 
 from ._exceptions import ParameterError
 
 __all__ = [
+    "CASE_ID_RE",
+    "check_case_id",
     "check_choice",
     "check_finite",
     "check_integer",
@@ -110,4 +113,33 @@ def check_choice(owner: str, name: str, value: Any, choices: Iterable[str]) -> s
         raise ParameterError(
             f"{owner}: {name!r} must be one of: {', '.join(options)}. Got {value!r} instead."
         )
+    return value
+
+
+#: A case id that can name a folder: letters, digits and ``. _ + -``, starting with a letter
+#: or digit (so never ``..``, an absolute path or a path separator). The rule of
+#: ``parafsi decks`` (``lsdyna_decks.sweep``), used by every command that turns a case id
+#: into a folder name.
+CASE_ID_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]*$")
+
+
+def check_case_id(owner: str, value: Any) -> str:
+    """A case id that can name a folder (ParameterError naming the rule otherwise).
+
+    Parameters
+    ----------
+    owner : str
+        What the id came from, for the message (``case.json of run/x``).
+    value : object
+        The id.
+
+    Returns
+    -------
+    str
+        The id, unchanged.
+    """
+    if not isinstance(value, str) or len(value) > 200 or not CASE_ID_RE.match(value):
+        raise ParameterError(f"{owner}: case id {value!r} cannot name a folder (rule: letters, "
+                             "digits and . _ + -, starting with a letter or digit, at most 200 "
+                             "characters).")
     return value

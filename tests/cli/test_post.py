@@ -126,7 +126,8 @@ def test_directory_of_runs_without_manifest_and_duplicate_ids(tmp_path):
     out = tmp_path / "out"
     assert main(["post", str(root), "-o", str(out), "--no-plot"]) == 0
     rows = _rows(out / "summary.csv")
-    assert [r["case_id"] for r in rows] == ["paper_dgb_im", "paper_dgb_im"]
+    # rows name the folders of their histories: unique like the folders
+    assert [r["case_id"] for r in rows] == ["paper_dgb_im", "paper_dgb_im_1"]
     assert sorted(p.name for p in out.iterdir() if p.is_dir()) == ["paper_dgb_im",
                                                                    "paper_dgb_im_1"]
 

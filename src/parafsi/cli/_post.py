@@ -10,14 +10,19 @@ listed with its status and reason and left out of the metrics, never dropped.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import math
+import os
+import re
+import shutil
+import socket
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .._exceptions import ParameterError, ReadError
+from .._exceptions import ParafsiError, ParameterError, ReadError, WriteError
 from ._progress import progress_bar
 
 __all__ = ["add_args", "expand_run_dirs", "measure_run", "run"]
@@ -39,7 +44,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                              "'ux,uy,uz' (default: from case.json, +Z without it)")
     parser.add_argument("--unit-system", default=None, choices=sorted(UNIT_SYSTEMS),
                         help="deck unit system when case.json does not say (default "
-                             "kg-m-s, stated as an assumption)")
+                             "kg-m-s, stated as an assumption); a run whose case.json "
+                             "declares another system is refused unless "
+                             "--force-unit-system")
+    parser.add_argument("--force-unit-system", action="store_true",
+                        help="use --unit-system even where case.json declares another "
+                             "system (said in the run's notes)")
     parser.add_argument("--parts", default=None, metavar="ID,...",
                         help="canopy part ids or titles in the d3plot (default: from "
                              "case.json or the part titles)")
@@ -123,6 +133,7 @@ class _Options:
     """What every run is read and measured with (pickled to worker processes / Dask)."""
 
     unit_system: str | None
+    force_unit_system: bool
     axis: tuple[float, float, float] | None
     parts: list[str] | None
     resolution: int
@@ -133,15 +144,20 @@ def measure_run(d: Path, opts: _Options, progress: Any = None) -> tuple[Any, Any
     """Read one run and compute its metrics: ``(result | None, metrics | None, reason)``.
 
     A module-level function so that ``--jobs`` and ``--dask`` can run it elsewhere; an
-    unreadable run gives ``(None, None, "not readable: ...")`` instead of raising.
+    unreadable run gives ``(None, None, "not readable: ...")`` instead of raising, whatever
+    the cause (one damaged run never stops the others).
     """
     from ..postprocess import inflation_metrics, read_run
 
     try:
         result = read_run(d, unit_system=opts.unit_system, axis=opts.axis, parts=opts.parts,
-                          resolution=opts.resolution, progress=progress)
-    except ReadError as err:
+                          resolution=opts.resolution, progress=progress,
+                          force_unit_system=opts.force_unit_system)
+    except ParafsiError as err:
         return None, None, f"not readable: {err}"
+    except (OSError, ValueError, KeyError, IndexError, TypeError, EOFError, MemoryError,
+            RuntimeError, AttributeError) as err:  # a reader defect: listed, never fatal
+        return None, None, f"not readable: unexpected {type(err).__name__}: {err}"
     metrics = None
     reason = ""
     if result.status == "error":
@@ -180,35 +196,192 @@ def _measure_all(dirs: list[Path], opts: _Options, args: argparse.Namespace
         return out
 
 
+LOCK = ".parafsi-post.lock"
+_STAGING = ".parafsi-post-staging-"
+#: Files ``parafsi post`` writes into a case folder (only these are ever replaced/removed).
+_OWN_FILES = ("history.csv", "inflation.png")
+
+
+def _folder_name(case_id: str, used: set[str]) -> tuple[str, str]:
+    """A folder name for ``case_id`` inside -o (the decks rule), unique; and a note."""
+    from .._validation import CASE_ID_RE
+
+    note = ""
+    name = case_id
+    if not (isinstance(case_id, str) and len(case_id) <= 200 and CASE_ID_RE.match(case_id)):
+        name = re.sub(r"[^A-Za-z0-9._+-]+", "_", str(case_id)).lstrip("._+-")[:200] or "run"
+        note = (f"case id {case_id!r} cannot name a folder (rule: letters, digits and "
+                f". _ + -, starting with a letter or digit); written as {name!r}")
+    base, k = name, 0
+    while name in used:
+        k += 1
+        name = f"{base}_{k}"
+    used.add(name)
+    return name, note
+
+
+def _inside(out: Path, sub: Path) -> Path:
+    """``sub`` when it lies inside ``out`` (never a path that leaves -o)."""
+    if not sub.resolve().is_relative_to(out.resolve()):
+        raise WriteError(f"Refusing to write {str(sub)!r}: it is outside the output folder "
+                         f"{str(out)!r}.")
+    return sub
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    except (OSError, OverflowError, ValueError):
+        return False
+    return True
+
+
+def _lock(out: Path) -> tuple[Path, str]:
+    """Take the output folder's lock; a live holder is an error, a dead one is taken over."""
+    lock = out / LOCK
+    note = ""
+    host = socket.gethostname()
+    for _ in range(2):
+        try:
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            try:
+                holder = lock.read_text(encoding="utf-8").split()
+            except OSError:
+                holder = []
+            pid = int(holder[0]) if holder and holder[0].isdigit() else -1
+            same_host = len(holder) < 2 or holder[1] == host
+            if pid > 0 and (not same_host or _pid_alive(pid)):
+                raise WriteError(  # noqa: B904 - the busy folder is the error, not the race
+                    f"Output folder {str(out)!r} is in use by another 'parafsi post' (pid "
+                    f"{pid} on {holder[1] if len(holder) > 1 else host}; lock file "
+                    f"{LOCK}); wait for it or choose another -o.")
+            note = (f"an earlier 'parafsi post' into {out} was interrupted (pid {pid}); its "
+                    "partial files were discarded")
+            lock.unlink(missing_ok=True)
+            continue
+        except OSError as err:
+            raise WriteError(f"Cannot lock the output folder {str(out)!r}: "
+                             f"{err.strerror or err}.") from err
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(f"{os.getpid()} {host}\n")
+        return lock, note
+    raise WriteError(f"Cannot lock the output folder {str(out)!r}: the lock file {LOCK} "
+                     "keeps reappearing.")
+
+
+def _clean_stale_staging(out: Path) -> None:
+    for p in out.glob(_STAGING + "*"):
+        pid = p.name[len(_STAGING):]
+        if p.is_dir() and not (pid.isdigit() and _pid_alive(int(pid))):
+            shutil.rmtree(p, ignore_errors=True)
+
+
+def _previous_ids(out: Path) -> list[str]:
+    """Case folders the previous post of this folder wrote (from its summary.csv)."""
+    try:
+        with open(out / "summary.csv", newline="", encoding="utf-8") as fh:
+            return [r.get("case_id") or "" for r in csv.DictReader(fh)]
+    except (OSError, UnicodeDecodeError, csv.Error):
+        return []
+
+
+def _publish(out: Path, staging: Path, names: list[str]) -> None:
+    """Move the staged case folders into -o; remove the previous post's leftovers."""
+    from .._validation import CASE_ID_RE
+
+    new = set(names)
+    for old in _previous_ids(out):
+        d = out / old
+        if old in new or not CASE_ID_RE.match(old) or not d.is_dir():
+            continue
+        for f in _OWN_FILES:      # only our own files; a folder with others is kept
+            (d / f).unlink(missing_ok=True)
+        with contextlib.suppress(OSError):
+            d.rmdir()
+    for name in names:
+        src, dst = staging / name, _inside(out, out / name)
+        dst.mkdir(parents=True, exist_ok=True)
+        for f in _OWN_FILES:
+            if (src / f).exists():
+                os.replace(src / f, dst / f)
+            else:
+                (dst / f).unlink(missing_ok=True)   # e.g. an old plot after --no-plot
+
+
 def run(args: argparse.Namespace) -> int:
-    """Post-process the runs and write the summary, histories and plots."""
+    """Post-process the runs and write the summary, histories and plots.
+
+    The output folder is locked for the run (``.parafsi-post.lock``: a second post into it
+    is refused, the lock of an interrupted one is taken over); the case folders are written
+    into a hidden staging folder and moved in at the end, the summary last, so a folder is
+    never a mix of two posts. Returns 2 (after writing) when a run could not be read.
+    """
+    from ..postprocess._area import check_resolution
+
+    parts = [p.strip() for p in args.parts.split(",") if p.strip()] if args.parts else None
+    check_resolution(args.resolution, "--resolution")
+    if not str(args.out).strip():
+        raise ParameterError("-o/--out must name an output folder. Got '' instead.")
+    if args.force_unit_system and args.unit_system is None:
+        raise ParameterError("--force-unit-system needs --unit-system (the system to force).")
+    opts = _Options(unit_system=args.unit_system, force_unit_system=args.force_unit_system,
+                    axis=_axis(args.axis), parts=parts, resolution=args.resolution,
+                    filter_hz=args.filter_hz)
+    out = Path(args.out)
+    dirs = expand_run_dirs(args.run_dirs)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise WriteError(f"Cannot create the output folder {str(out)!r}: "
+                         f"{err.strerror or err}.") from err
+    lock, lock_note = _lock(out)
+    staging = out / f"{_STAGING}{os.getpid()}"
+    try:
+        _clean_stale_staging(out)
+        if lock_note:
+            print(f"note: {lock_note}", file=sys.stderr)
+        return _post(args, opts, out, dirs, staging)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+        lock.unlink(missing_ok=True)
+
+
+def _post(args: argparse.Namespace, opts: _Options, out: Path, dirs: list[Path],
+          staging: Path) -> int:
     from ..postprocess import summary_row, write_history, write_summary
     from ..postprocess._plot import plot_inflation
 
-    parts = [p.strip() for p in args.parts.split(",") if p.strip()] if args.parts else None
-    opts = _Options(unit_system=args.unit_system, axis=_axis(args.axis), parts=parts,
-                    resolution=args.resolution, filter_hz=args.filter_hz)
-    out = Path(args.out)
-    dirs = expand_run_dirs(args.run_dirs)
     rows = []
     used: set[str] = set()
+    names: list[str] = []
     n_metrics = 0
     lines = []
+    unreadable: list[str] = []
+    damaged: list[str] = []     # read, but some of their files could not be
     for d, (result, metrics, reason) in zip(dirs, _measure_all(dirs, opts, args),
                                              strict=True):
         if result is None:
-            rows.append({"case_id": d.name, "source": "", "status": "unknown",
+            label, _ = _folder_name(d.name, set(used))
+            rows.append({"case_id": label, "source": "", "status": "unknown",
                          "reason": reason})
-            lines.append(f"{d.name:28s} {'?':8s} {'unknown':10s} {reason}")
+            lines.append(f"{label:28s} {'?':8s} {'unknown':10s} {reason}")
+            unreadable.append(str(d))
             continue
-        name = result.case_id
-        while name in used:
-            name = f"{name}_{len(used)}"
-        used.add(name)
-        rows.append(summary_row(result, metrics, reason=reason))
+        if result.problems:
+            damaged.append(str(d))
+        name, id_note = _folder_name(result.case_id, used)
+        names.append(name)
+        row = summary_row(result, metrics, reason="; ".join(x for x in (id_note, reason) if x))
+        row["case_id"] = name       # the folder of its history.csv (unique, inside -o)
+        rows.append(row)
         if metrics is not None and math.isfinite(metrics.peak_force_n):
             n_metrics += 1
-        case_dir = out / name
+        case_dir = _inside(staging, staging / name)
         write_history(case_dir / "history.csv", result)
         if not args.no_plot:
             plot_inflation(case_dir / "inflation.png", result, metrics)
@@ -230,9 +403,28 @@ def run(args: argparse.Namespace) -> int:
             lines.append(f"{'':28s} missing for the metrics: {'; '.join(result.missing)}")
         for p in result.problems:
             lines.append(f"{'':28s} not read: {p}")
-    summary = write_summary(out / "summary.csv", rows)
+        for n in result.notes:
+            if not n.startswith("unit system "):
+                lines.append(f"{'':28s} note: {n}")
+        if result.unit_system_source not in ("case.json", "native SI"):
+            lines.append(f"{'':28s} unit system {result.unit_system} "
+                         f"({result.unit_system_source})")
+    _publish(out, staging, names)
+    summary = write_summary(out / "summary.csv", rows)    # last: the folder is complete
     for line in lines:
         print(line)
     print(f"wrote {summary} ({len(rows)} runs: {n_metrics} with force metrics, "
           f"{len(rows) - n_metrics} listed with their status and reason)", file=sys.stdout)
+    if unreadable or damaged:
+        what = []
+        if unreadable:
+            what.append(f"{len(unreadable)} run(s) could not be read ("
+                        + ", ".join(unreadable[:5]) + (" ..." if len(unreadable) > 5 else "")
+                        + ")")
+        if damaged:
+            what.append(f"{len(damaged)} run(s) have files that could not be read ("
+                        + ", ".join(damaged[:5]) + (" ..." if len(damaged) > 5 else "") + ")")
+        print(f"error: of {len(rows)} runs, {' and '.join(what)}; every run is listed in "
+              f"{summary} with its status and reason", file=sys.stderr)
+        return 2
     return 0

@@ -76,6 +76,8 @@ def summary_row(run: RunResult, metrics: InflationMetrics | None, *,
         for col in METRIC_COLUMNS:
             row[col] = m.get(col)
         reasons.extend(metrics.reasons)  # they cover what the run misses
+        # except a flag on the data themselves (implausible samples left out)
+        reasons.extend(f"flagged: {x}" for x in run.missing if x.startswith("plausible "))
     else:
         row["force_source"] = run.force_source
         reasons.extend(f"missing {x}" for x in run.missing)
