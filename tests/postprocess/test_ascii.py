@@ -193,7 +193,9 @@ def test_elout_matsum_nodfor_jntforc(tmp_path):
 
 def test_every_registered_format_is_exercised():
     tested = {"glstat", "nodout", "rcforc", "spcforc", "dbfsi", "sbtout", "rbdout",
-              "secforc", "elout", "matsum", "nodfor", "jntforc"}
+              "secforc", "elout", "matsum", "nodfor", "jntforc",
+              # exercised in test_truth.py
+              "abstat", "slefsi", "sleout", "swforc", "deforc", "ncforc", "bndout"}
     assert set(ASCII_FORMATS) == tested
 
 
@@ -255,9 +257,9 @@ def test_empty_and_broken_files(tmp_path, content, match):
 
 
 def test_unknown_format_lists_the_known_ones(tmp_path):
-    p = tmp_path / "bndout"
+    p = tmp_path / "ssstat"
     p.write_text("x\n")
-    with pytest.raises(ReadError, match=r"Unknown ASCII result format 'bndout'.*glstat"):
+    with pytest.raises(ReadError, match=r"Unknown ASCII result format 'ssstat'.*glstat"):
         read_ascii(p)
 
 

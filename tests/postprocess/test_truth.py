@@ -263,3 +263,130 @@ def test_header_only_database_is_a_note_and_dbfsi_without_titles_is_said(tmp_pat
     assert any("column-title" in p for p in run.problems)
     assert any("dbfsi present but not readable" in n and "spcforc" in n for n in run.notes)
     assert run.force_source.startswith("spcforc")
+
+
+# --- more databases -----------------------------------------------------------------------
+# None of the shared fixtures holds abstat, slefsi, sleout, swforc, bndout, deforc or ncforc
+# (see their MANIFEST): the files are written here in the converter's look (header, column
+# titles, E-format fields that may touch) and read back; the fixtures still read as before
+# (test_ascii, test_d3plot, test_run).
+
+def _rows_file(path, titles, rows, *, banner=None):
+    lines = [*W.header(), titles]
+    for k, r in enumerate(rows):
+        if banner is not None:
+            lines.append(banner(k))
+        lines.append(r)
+    return W.write(path, lines)
+
+
+def test_abstat_with_material_lines_and_units(tmp_path):
+    from parafsi.postprocess import UNIT_SYSTEMS
+
+    titles = ("      time     airbag/cv #      volume       pressure   internal energy"
+              "    dm/dt in      density     dm/dt out    total mass     gas temp."
+              "   surface area    reaction")
+    lines = [*W.header(version="smp d R14.1"), " airbag statistics", "", titles]
+    for k, t in enumerate((0.0, 1.0, 2.0)):
+        vals = (t, 1, 1e6 * (k + 1), 1e-4 * (k + 1), 5.0, 0.1, 1.2e-9, 0.05, 1e-3 * (k + 1),
+                300.0 + k, 2e4, 10.0)
+        lines.append(W.e(t, 12) + f"{1:8d}" + "".join(W.e(v, 15, 5) for v in vals[2:]))
+        lines.append(f"   Material I.D. = {7:5d}" + "".join(W.e(v, 15, 5) for v in (
+            0.5e-3 * (k + 1), 0.05)))
+        lines.append(titles)
+    lines = lines[:-1]
+    # the material rows name their own columns
+    text = "\n".join(lines).replace(
+        "   Material I.D. =", "      total mass     dm/dt in\n   Material I.D. =")
+    path = tmp_path / "abstat"
+    path.write_text(text + "\n")
+    h = read_ascii(path, warn=False)
+    si = h.to_si(UNIT_SYSTEMS["t-mm-s"])
+    assert si.channel("volume").column(1) == pytest.approx([1e-3, 2e-3, 3e-3])   # mm3 -> m3
+    assert si.channel("pressure").column(1) == pytest.approx([100.0, 200.0, 300.0])  # MPa
+    assert si.channel("total_mass").column(1) == pytest.approx([1.0, 2.0, 3.0])   # t -> kg
+    assert si.channel("gas_temp").column(1) == pytest.approx([300.0, 301.0, 302.0])
+    assert si.channel("material_total_mass").column(7) == pytest.approx([0.5, 1.0, 1.5])
+    assert not any(c.model_units for c in si.channels.values())
+
+
+def test_sleout_slefsi_summary_rows(tmp_path):
+    for name, a, b in (("sleout", "slave", "master"), ("slefsi", "structure", "fluid")):
+        lines = [*W.header()]
+        for k, t in enumerate((0.0, 1e-3)):
+            lines += [f" time = {W.e(t, 12)}",
+                      f"    contact #       {a:>10s}      {b:>10s}     frictional"
+                      if name == "sleout" else
+                      f"    coupling #      {a:>10s}      {b:>10s}      total energy",
+                      f"{3:12d}" + "".join(W.e(v, 13, 4) for v in (1.0 + k, 2.0, 3.0)),
+                      f"{4:12d}" + "".join(W.e(v, 13, 4) for v in (4.0, 5.0 + k, 6.0)),
+                      " summary    " + "".join(W.e(v, 13, 4) for v in (5.0 + k, 7.0 + k,
+                                                                       9.0))]
+        h = read_ascii(W.write(tmp_path / name, lines))
+        first = "surfa_energy" if name == "sleout" else "structure_energy"
+        assert h.channel(first).column(3).tolist() == [1.0, 2.0]
+        assert h.channel(f"total_{first}").values.tolist() == [5.0, 6.0]
+        assert h.time.tolist() == [0.0, 1e-3]
+        assert all(c.dimension == "energy" for c in h.channels.values())
+
+
+def test_swforc_deforc_ncforc(tmp_path):
+    sw = _rows_file(tmp_path / "swforc",
+                    "      time     constraint #     axial       shear     failure",
+                    [W.e(t, 12) + f"{11:8d}" + "".join(W.e(v, 12, 4) for v in (
+                        100.0 * t, -5.0, 0.0)) for t in (0.0, 1.0)])
+    h = read_ascii(sw)
+    assert h.channel("axial_force").column(11).tolist() == [0.0, 100.0]
+    assert h.channel("shear_force").dimension == "force"
+    de = tmp_path / "deforc"
+    lines = [*W.header()]
+    for t in (0.0, 0.5):
+        lines += [f" d i s c r e t e   e l e m e n t   f o r c e s   at time {W.e(t, 12)}",
+                  "   element       x-force     y-force     z-force   resultant force",
+                  f"{21:10d}" + "".join(W.e(v, 12, 4) for v in (0.0, 0.0, -10.0 * (1 + t),
+                                                                10.0 * (1 + t)))]
+    h = read_ascii(W.write(de, lines))
+    assert h.channel("resultant_force").column(21).tolist() == [10.0, 15.0]
+    nc = tmp_path / "ncforc"
+    lines = [*W.header()]
+    for t in (0.0, 0.5):
+        for side in ("slave", "master"):
+            lines += [f" contact interface   1 {side} side   time= {W.e(t, 12)}",
+                      "      node       x-force     y-force     z-force    pressure",
+                      f"{5:10d}" + "".join(W.e(v, 12, 4) for v in (1.0, 2.0, 3.0 + t,
+                                                                   0.5))]
+    h = read_ascii(W.write(nc, lines))
+    assert h.channel("surfa_z_force").column(5).tolist() == [3.0, 3.5]
+    assert h.channel("surfb_pressure").dimension == "pressure"
+
+
+def test_bndout_nodes_and_rigid_bodies(tmp_path):
+    lines = [*W.header()]
+    for k, t in enumerate((0.0, 1.0)):
+        lines += ["", f" n o d a l   f o r c e/e n e r g y    o u t p u t  t={W.e(t, 9, 3)}",
+                  "", " velocity boundary condition forces/energy",
+                  f" nd#{7:8d}  xforce={W.e(1.0, 13, 4)}   yforce={W.e(0.0, 13, 4)}  zforce="
+                  f"{W.e(-50.0 * (k + 1), 13, 4)}   energy={W.e(0.0, 13, 4)}",
+                  f" mat#{5:7d}  xforce={W.e(2.0, 13, 4)}   yforce={W.e(0.0, 13, 4)}  zforce="
+                  f"{W.e(9.0, 13, 4)}   energy={W.e(0.0, 13, 4)}",
+                  f"              xmoment={W.e(0.0, 13, 4)}  ymoment={W.e(3.0, 13, 4)}  "
+                  f"zmoment={W.e(0.0, 13, 4)}",
+                  f"              xtotal={W.e(3.0, 13, 4)}   ytotal={W.e(0.0, 13, 4)}  "
+                  f"ztotal={W.e(9.0 - 50.0 * (k + 1), 13, 4)}   etotal={W.e(0.0, 13, 4)}"]
+    h = read_ascii(W.write(tmp_path / "bndout", lines))
+    assert h.channel("z_force").column(7).tolist() == [-50.0, -100.0]
+    assert h.channel("rb_z_force").column(5).tolist() == [9.0, 9.0]
+    assert h.channel("rb_y_moment").column(5).tolist() == [3.0, 3.0]
+    assert h.channel("z_total").values.tolist() == [-41.0, -91.0]
+
+
+def test_new_databases_are_read_in_a_run(tmp_path):
+    from parafsi.postprocess import read_run
+
+    _rows_file(tmp_path / "swforc", "      time     constraint #     axial       shear",
+               [W.e(t, 12) + f"{11:8d}" + "".join(W.e(v, 12, 4) for v in (1.0, 2.0))
+                for t in (0.0, 1.0)])
+    W.messag(tmp_path / "messag", end="normal")
+    run = read_run(tmp_path, unit_system="kg-mm-ms")
+    assert run.histories["swforc"].channel("axial_force").column(11)[0] == pytest.approx(1e3)
+    assert not any("not read by parafsi" in n for n in run.notes)

@@ -398,11 +398,12 @@ def _parse_keyed(src: _Source) -> TimeHistory:
         low = line.lower()
         if low.strip().startswith("maximum mass increase"):
             return
+        line_scope = None
         for pat, scope in patterns:
             m = pat.search(line)
             if m:
                 current[scope] = int(m.group(1))
-                last_scope[0] = scope
+                last_scope[0] = line_scope = scope
         for m in _PAIR.finditer(line):
             key = m.group("key").lower()
             value = to_float(m.group("val"))
@@ -411,7 +412,10 @@ def _parse_keyed(src: _Source) -> TimeHistory:
             if key == fmt.time_label:
                 recs.new(value, i)
                 continue
-            spec = fmt.fields.get(key)
+            # "<scope>:<key>" when the same key means another entity's value (bndout's
+            # xforce of a node and of a rigid body)
+            spec = (fmt.fields.get(f"{line_scope}:{key}") if line_scope else None) or \
+                fmt.fields.get(key)
             if spec is None:
                 if key.endswith("#"):
                     continue  # id keys such as "mat.#" are scopes, handled above
@@ -766,6 +770,118 @@ def _parse_columns(src: _Source) -> TimeHistory:
     return hist
 
 
+_BANNER_TIME = re.compile(rf"(?:\bat\s+time|\btime\s*=|\bt\s*=)\s*(?P<t>{_NUM})", re.I)
+_SIDE = re.compile(r"\b(master|slave|surfa|surfb)\b", re.I)
+
+
+def _titles(fmt: AsciiFormat, line: str) -> list[tuple[str, str]] | None:
+    """Column titles of a title line by the longest known phrase, or None (not a title line).
+
+    ``id`` and ``time`` are the channel names of the id and time columns.
+    """
+    text = " ".join(line.lower().replace("(local)", " ").split())
+    phrases = sorted((k for k in fmt.fields if ":" not in k), key=len, reverse=True)
+    out: list[tuple[str, str]] = []
+    pos, known = 0, 0
+    while pos < len(text):
+        if text[pos] == " ":
+            pos += 1
+            continue
+        for ph in phrases:
+            end = pos + len(ph)
+            if text.startswith(ph, pos) and (end == len(text) or text[end] == " "):
+                out.append(fmt.fields[ph][:2])
+                pos, known = end, known + 1
+                break
+        else:
+            end = text.find(" ", pos)
+            end = len(text) if end < 0 else end
+            word = text[pos:end]
+            if _FIRST_NUM.fullmatch(word):
+                return None
+            out.append((_slug(word), "unknown"))
+            pos = end
+    return out if known >= 2 else None
+
+
+def _parse_titled(src: _Source) -> TimeHistory:
+    """Rows of numbers under a column-title line, mapped by title (abstat, sleout, ...).
+
+    The time is a ``time`` column or the last time banner (``time = t``, ``at time t``,
+    ``t= t``); the entity is the ``id`` column (a single unnamed entity otherwise); a row
+    opened by a word of ``scopes`` (``summary``, ``total``) is a global row whose channels
+    get that prefix; a line matching a ``re:`` scope (``Material I.D. = 5``) makes the
+    following rows belong to that sub-entity under the scope's prefix; ``master``/``slave``
+    in a banner prefix the channels with ``surfb_``/``surfa_``.
+    """
+    fmt = src.fmt
+    recs = _Records(src)
+    words = {k: v for k, v in fmt.scopes.items() if not k.startswith("re:")}
+    subs = [(re.compile(k[3:], re.I), v) for k, v in fmt.scopes.items()
+            if k.startswith("re:")]
+    state: dict[str, object] = {"cols": None, "time": None, "sub": None, "side": ""}
+    last_time: list[float | None] = [None]
+
+    def new_time(t: float, i: int) -> None:
+        if last_time[0] is None or t != last_time[0]:
+            recs.new(t, i)
+            last_time[0] = t
+
+    def body(i: int, line: str) -> None:
+        low = " ".join(line.lower().split())
+        for pat, prefix in subs:
+            m = pat.search(line)
+            if m:
+                state["sub"] = (prefix, int(m.group(1)))
+                rest = line[m.end():]
+                if not _FIRST_NUM.search(rest):
+                    return
+                line, low = rest, " ".join(rest.lower().split())
+                break
+        first = low.split(" ", 1)[0] if low else ""
+        if not _FIRST_NUM.fullmatch(first) and first not in words:
+            titles = _titles(fmt, line)
+            if titles is not None:
+                state["cols"], state["sub"] = titles, None
+                return
+            m = _BANNER_TIME.search(line)
+            if m:
+                state["time"] = to_float(m.group("t"))
+                if not any(n == "time" for n, _ in (state["cols"] or [])):
+                    new_time(float(state["time"]), i)
+                side = _SIDE.search(line)
+                state["side"] = "" if side is None else (
+                    "surfa_" if side.group(1).lower() in ("slave", "surfa") else "surfb_")
+            return
+        cols = state["cols"]
+        if cols is None:
+            raise src.error(i, f"data row before a {fmt.name} column-title line")
+        label = None
+        if first in words:
+            label, line = words[first], line.split(None, 1)[1] if " " in line.strip() else ""
+        values = src.numbers(i, line)
+        names = [c for c in cols if not (label and c[0] == "id")]
+        if len(values) != len(names):
+            raise src.error(i, f"expected {len(names)} values "
+                               f"({' '.join(n for n, _ in names)}), found {len(values)}")
+        row = dict(zip([n for n, _ in names], values, strict=True))
+        if "time" in row:
+            new_time(row["time"], i)
+        elif last_time[0] is None:
+            raise src.error(i, f"{fmt.name} row before any output time")
+        entity = int(row["id"]) if "id" in row and label is None else None
+        prefix = f"{label}_" if label else str(state["side"])
+        sub = state["sub"]
+        if sub is not None and label is None:
+            prefix, entity = f"{prefix}{sub[0]}_", sub[1]   # type: ignore[index]
+        for (name, dim), v in zip(names, values, strict=True):
+            if name in ("id", "time"):
+                continue
+            recs.put(prefix + name, dim, entity, v, i)
+
+    return _run(src, recs, body)
+
+
 _LAYOUTS: dict[str, Callable[[_Source], TimeHistory]] = {
     "dotted": _parse_dotted,
     "keyed": _parse_keyed,
@@ -776,6 +892,7 @@ _LAYOUTS: dict[str, Callable[[_Source], TimeHistory]] = {
     "spcforc": _parse_spcforc,
     "rbdout": _parse_rbdout,
     "columns": _parse_columns,
+    "titled": _parse_titled,
 }
 
 # ---------------------------------------------------------------------------------------
@@ -966,3 +1083,104 @@ register_ascii_format(AsciiFormat(
             "pdtmp": ("temperature_rate", "unknown"), "mx": ("x_moment", "moment"),
             "my": ("y_moment", "moment"), "mz": ("z_moment", "moment"),
             "time": ("time", "time"), "id": ("id", "count")}))
+
+# ---------------------------------------------------------------------------------------
+# more databases (no real file of these was available: layouts from the format notes and
+# the binout variable names; every column is mapped by its printed title)
+
+_ID = ("id", "count")
+_T = ("time", "time")
+register_ascii_format(AsciiFormat(
+    name="abstat", layout="titled",
+    description="airbag / control-volume histories (volume, pressure, temperature, mass "
+                "flow in/out, leakage, areas): the closest analogue of a canopy's inflation",
+    scopes={r"re:material\s+i\.?\s*d\.?\s*(?:#|no\.?)?\s*[:=]?\s*(\d+)": "material"},
+    fields={
+        "time": _T, "airbag/cv #": _ID, "airbag #": _ID, "airbag/cv": _ID, "bag #": _ID,
+        "cv #": _ID, "id": _ID, "airbag": _ID,
+        "volume": ("volume", "volume"), "pressure": ("pressure", "pressure"),
+        "internal energy": ("internal_energy", _E), "dm/dt in": ("dm_dt_in", "mass_rate"),
+        "density": ("density", "density"), "dm/dt out": ("dm_dt_out", "mass_rate"),
+        "total mass": ("total_mass", "mass"), "gas temp.": ("gas_temp", "temperature"),
+        "gas temp": ("gas_temp", "temperature"), "temperature": ("gas_temp", "temperature"),
+        "surface area": ("surface_area", "area"), "reaction": ("reaction", "force"),
+        "unblocked area": ("unblocked_area", "area"), "blocked area": ("blocked_area", "area"),
+        "leakage": ("leakage", "mass_rate"), "mass flow in": ("dm_dt_in", "mass_rate"),
+        "mass flow out": ("dm_dt_out", "mass_rate"), "mass": ("total_mass", "mass"),
+        "vent area": ("vent_area", "area"), "leakage area": ("leakage_area", "area"),
+    }))
+
+register_ascii_format(AsciiFormat(
+    name="slefsi", layout="titled",
+    description="ALE fluid-structure coupling energy per coupling (energy through the "
+                "canopy's FSI surface)",
+    scopes={"summary": "total", "total": "total"},
+    fields={"time": _T, "coupling #": _ID, "coupling": _ID, "id": _ID,
+            "structure": ("structure_energy", _E), "slave": ("structure_energy", _E),
+            "fluid": ("fluid_energy", _E), "master": ("fluid_energy", _E),
+            "coupling energy": ("coupling_energy", _E), "energy": ("coupling_energy", _E),
+            "total energy": ("total_energy", _E), "total": ("total_energy", _E)}))
+
+register_ascii_format(AsciiFormat(
+    name="sleout", layout="titled",
+    description="contact interface energies per side (line-canopy, canopy self contact)",
+    scopes={"summary": "total", "total": "total"},
+    fields={"time": _T, "contact #": _ID, "interface": _ID, "interface #": _ID, "id": _ID,
+            "slave": ("surfa_energy", _E), "surfa": ("surfa_energy", _E),
+            "master": ("surfb_energy", _E), "surfb": ("surfb_energy", _E),
+            "frictional": ("frictional_energy", _E),
+            "frictional energy": ("frictional_energy", _E),
+            "total energy": ("total_energy", _E)}))
+
+register_ascii_format(AsciiFormat(
+    name="swforc", layout="titled",
+    description="spot-weld / constraint forces: axial and shear force, moments, failure",
+    fields={"time": _T, "constraint #": _ID, "weld #": _ID, "weld id": _ID, "id": _ID,
+            "nodal constraint/spotweld id": _ID,
+            "axial": ("axial_force", "force"), "axial force": ("axial_force", "force"),
+            "shear": ("shear_force", "force"), "shear force": ("shear_force", "force"),
+            "torsion": ("torsion", "moment"), "bending": ("bending_moment", "moment"),
+            "moment": ("bending_moment", "moment"), "length": ("length", "length"),
+            "failure": ("failure", "dimensionless"),
+            "failure function": ("failure", "dimensionless"),
+            "time of failure": ("failure_time", "time"),
+            "failure time": ("failure_time", "time"), "status": ("status", "count")}))
+
+register_ascii_format(AsciiFormat(
+    name="deforc", layout="titled",
+    description="discrete element (spring/damper) forces: a riser or line modelled by "
+                "springs",
+    fields={"time": _T, "element": _ID, "element #": _ID, "id": _ID,
+            "x-force": ("x_force", "force"), "y-force": ("y_force", "force"),
+            "z-force": ("z_force", "force"), "resultant": ("resultant_force", "force"),
+            "resultant force": ("resultant_force", "force"), "force": ("force", "force"),
+            "x-moment": ("x_moment", "moment"), "y-moment": ("y_moment", "moment"),
+            "z-moment": ("z_moment", "moment"), "moment": ("moment", "moment"),
+            "displacement": ("displacement", "length"),
+            "elongation": ("displacement", "length"), "rotation": ("rotation", "angle")}))
+
+register_ascii_format(AsciiFormat(
+    name="ncforc", layout="titled",
+    description="nodal contact forces per interface side (where the lines load the canopy)",
+    fields={"time": _T, "node": _ID, "node #": _ID, "id": _ID,
+            "x-force": ("x_force", "force"), "y-force": ("y_force", "force"),
+            "z-force": ("z_force", "force"), "pressure": ("pressure", "pressure"),
+            "x": ("x_coordinate", "length"), "y": ("y_coordinate", "length"),
+            "z": ("z_coordinate", "length")}))
+
+register_ascii_format(AsciiFormat(
+    name="bndout", layout="keyed", time_label="t",
+    description="reaction forces at prescribed-motion nodes and rigid bodies (a confluence "
+                "point held by a prescribed velocity)",
+    scopes={r"nd#\s*(\d+)": "node", r"mat#\s*(\d+)": "rigid_body"},
+    fields={"xforce": ("x_force", "force", "node"), "yforce": ("y_force", "force", "node"),
+            "zforce": ("z_force", "force", "node"), "energy": ("energy", _E, "node"),
+            "rigid_body:xforce": ("rb_x_force", "force", "rigid_body"),
+            "rigid_body:yforce": ("rb_y_force", "force", "rigid_body"),
+            "rigid_body:zforce": ("rb_z_force", "force", "rigid_body"),
+            "rigid_body:energy": ("rb_energy", _E, "rigid_body"),
+            "xmoment": ("rb_x_moment", "moment", "rigid_body"),
+            "ymoment": ("rb_y_moment", "moment", "rigid_body"),
+            "zmoment": ("rb_z_moment", "moment", "rigid_body"),
+            "xtotal": ("x_total", "force"), "ytotal": ("y_total", "force"),
+            "ztotal": ("z_total", "force"), "etotal": ("e_total", _E)}))
