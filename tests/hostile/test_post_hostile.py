@@ -49,9 +49,10 @@ def _tree(root):
     return sorted(str(p.relative_to(root)) for p in root.rglob("*"))
 
 
-@pytest.mark.parametrize("case_id", ["../../escaped", "/tmp/parafsi_abs_escape", "a/../../b",
-                                     "..", "x y;rm"])
+@pytest.mark.parametrize("case_id", ["../../escaped", "ABSOLUTE", "a/../../b", "..", "x y;rm"])
 def test_case_id_never_leaves_out(tmp_path, case_id, capsys):
+    if case_id == "ABSOLUTE":
+        case_id = str(tmp_path / "abs_escape")
     run = tmp_path / "runs" / "r1"
     _embedded(run, "placeholder")
     for name in ("embedded_result.json", "case.json"):
@@ -66,12 +67,15 @@ def test_case_id_never_leaves_out(tmp_path, case_id, capsys):
     capsys.readouterr()
     after = _tree(tmp_path)
     new = [p for p in after if p not in before]
-    assert new and all(p.startswith("deep") for p in new), new
-    assert not os.path.exists("/tmp/parafsi_abs_escape/history.csv") or case_id != \
-        "/tmp/parafsi_abs_escape"
+    assert new and all(p == "deep" or p.startswith(os.path.join("deep", "out")) for p in new), new
+    assert not (tmp_path / "abs_escape").exists()
     rows = _rows(out / "summary.csv")
     assert len(rows) == 1
     assert (out / rows[0]["case_id"] / "history.csv").is_file()
+    from parafsi._validation import CASE_ID_RE
+
+    assert CASE_ID_RE.match(rows[0]["case_id"])        # the decks rule names the folder
+    assert "cannot name a folder" in rows[0]["reason"]
 
 
 def _truncated_synthetic(d):
@@ -119,9 +123,10 @@ def test_truncated_real_r10_d3plot(tmp_path, capsys, shared_fixtures):
     err = capsys.readouterr().err
     assert "Traceback" not in err and "KeyError" not in err
     rows = _rows(out / "summary.csv")
-    assert len(rows) == 2 and code in (0, 2)
+    assert len(rows) == 2 and code == 2, (rows, err)      # written, then exit 2
+    _one_error_line(err)
     bad_row = next(r for r in rows if r["case_id"] != "good_run")
-    assert "d3plot" in bad_row["reason"]
+    assert "d3plot" in bad_row["reason"], bad_row
 
 
 def test_unreadable_run_listed_and_others_written(tmp_path, capsys, monkeypatch):
@@ -224,19 +229,20 @@ def test_interrupted_post_is_taken_over_and_nothing_mixes(tmp_path, capsys):
     assert [r["case_id"] for r in _rows(out / "summary.csv")] == ["good_run"]
 
 
-def test_lasso_tracebacks_do_not_reach_the_terminal(tmp_path, capfd):
+def test_lasso_tracebacks_do_not_reach_the_terminal(tmp_path, shared_fixtures):
+    # a separate process: inside pytest the logging plugin, not the terminal, gets them
     bad = tmp_path / "bad"
-    xyz, shells, _ = disk_with_vent(radius=1.0, vent=0.1)
-    W.d3plot(bad / "d3plot", [xyz * s for s in np.linspace(0.3, 1.0, 20)], shells,
-             np.linspace(0.0, 0.2, 20), titles=("canopy",))
-    members = sorted(p for p in bad.iterdir() if p.name != "d3plot")
-    data = (bad / "d3plot").read_bytes()
-    (bad / "d3plot").write_bytes(data[:1500])
-    assert members, "the writer wrote a family"
-    main(["post", str(bad), "-o", str(tmp_path / "out"), "--no-plot", "--unit-system",
-          "kg-m-s"])
-    captured = capfd.readouterr()
-    assert "Traceback" not in captured.err + captured.out
+    shutil.copytree(shared_fixtures / T1, bad)
+    for name in ("binout", "glstat", "nodout"):
+        (bad / name).unlink()
+    (bad / "d3plot").write_bytes((bad / "d3plot").read_bytes()[:1200])
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    proc = subprocess.run([sys.executable, "-m", "parafsi.cli", "post", str(bad), "-o",
+                           str(tmp_path / "out"), "--no-plot", "--unit-system", "kg-m-s"],
+                          capture_output=True, text=True, env=env, timeout=300)
+    assert "Traceback" not in proc.stderr + proc.stdout, proc.stderr[-2000:]
+    assert proc.returncode == 2
+    assert "lasso-python" in proc.stdout            # lasso's complaint is a note of the run
 
 
 def test_empty_out_is_an_error(tmp_path, capsys):
