@@ -390,3 +390,40 @@ def test_new_databases_are_read_in_a_run(tmp_path):
     run = read_run(tmp_path, unit_system="kg-mm-ms")
     assert run.histories["swforc"].channel("axial_force").column(11)[0] == pytest.approx(1e3)
     assert not any("not read by parafsi" in n for n in run.notes)
+
+
+def test_binout_branches_of_the_new_databases_get_dimensions():
+    from parafsi.postprocess._binout import _RENAME, _dims
+
+    ab = _dims("abstat")
+    assert (ab["volume"], ab["pressure"], ab["dm_dt_in"], ab["gas_temp"],
+            ab["surface_area"]) == ("volume", "pressure", "mass_rate", "temperature", "area")
+    sl = _dims("sleout")
+    assert sl[_RENAME["sleout"]["slave"]] == "energy"
+    assert _dims("swforc")[_RENAME["swforc"]["axial"]] == "force"
+    assert _dims("bndout")["rb_z_force"] == "force"
+
+
+def test_local_frame_secforc_turned_with_rbdout_axes(tmp_path):
+    from parafsi.postprocess import read_run
+
+    t = np.linspace(0.0, 0.1, 11)
+    n = t.size
+    ang = np.linspace(0.0, 0.6, n)                     # the payload swings about y
+    rot = np.array([[[np.cos(a), 0, -np.sin(a)], [0, 1, 0], [np.sin(a), 0, np.cos(a)]]
+                    for a in ang])                     # rows: local axes in deck coords
+    f_deck = np.column_stack([np.zeros(n), np.zeros(n), np.linspace(10, 100, n)])
+    f_local = np.einsum("tij,tj->ti", rot, f_deck)
+    sec = {1: {"f": f_local, "m": np.zeros((n, 3)), "c": np.zeros((n, 3)),
+               "area": np.ones(n)}}
+    path = W.secforc(tmp_path / "secforc", t, sec, titles={1: "riser cut"})
+    path.write_text(path.read_text().replace("global system   ", "rb ID =      5  "))
+    z6 = np.zeros((n, 6))
+    W.rbdout(tmp_path / "rbdout", t, {5: {"x": np.zeros((n, 3)), "d": z6, "v": z6, "a": z6,
+                                          "R": rot}})
+    W.messag(tmp_path / "messag", end="normal", endtim=0.1, last_t=0.1)
+    run = read_run(tmp_path, unit_system="kg-m-s")
+    assert "turned into the deck frame" in run.force_source
+    got = np.column_stack([run.get(f"canopy_force_{c}_n").values for c in "xyz"])
+    # 5 printed digits of the cosines and forces
+    assert np.allclose(got, f_deck, atol=2e-3 * 100)

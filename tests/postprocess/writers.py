@@ -122,7 +122,9 @@ def sbtout(path: Path, times, belts: dict[int, tuple[np.ndarray, np.ndarray]], *
 
 def rbdout(path: Path, times, bodies: dict[int, dict[str, np.ndarray]], *,
            nodal: tuple[int, ...] = ()) -> Path:
-    """bodies: id -> {"x": (n,3), "d": (n,6), "v": (n,6), "a": (n,6)}."""
+    """bodies: id -> {"x": (n,3), "d": (n,6), "v": (n,6), "a": (n,6)[, "R": (n,3,3)]}.
+
+    ``R``: the direction-cosine rows (identity by default)."""
     lines = header()
     for k, t in enumerate(times):
         lines += ["1", "", f"  r i g i d   b o d y   m o t i o n   a t  cycle={100 * k:8d}"
@@ -138,9 +140,9 @@ def rbdout(path: Path, times, bodies: dict[int, dict[str, np.ndarray]], *,
                       " accelerations:  " + "".join(e(v, 12, 4) for v in q["a"][k]),
                       "", "principal or user defined local coordinate direction vectors",
                       "                     a           b           c",
-                      "     row 1" + "".join(e(v, 15, 4) for v in (1, 0, 0)),
-                      "     row 2" + "".join(e(v, 15, 4) for v in (0, 1, 0)),
-                      "     row 3" + "".join(e(v, 15, 4) for v in (0, 0, 1)), "",
+                      *(f"     row {r + 1}" + "".join(e(float(v), 15, 4) for v in (
+                          q["R"][k][r] if "R" in q else np.eye(3)[r])) for r in range(3)),
+                      "",
                       " output in principal or user defined local coordinate directions",
                       "                      a           b           c          a-rot"
                       "       b-rot       c-rot",

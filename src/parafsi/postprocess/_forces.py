@@ -123,6 +123,17 @@ def _from_secforc(h: dict[str, TimeHistory], ctx: dict) -> ForceData | None:
 
     sid = int(ids[k]) if ids is not None else 1
     frame = local_frame(s, sid)
+    rot = _body_axes(h.get("rbdout"), frame, s.time) if frame else None
+    if rot is not None:
+        local = np.stack([col("x_force"), col("y_force"), col("z_force")], axis=1)
+        vec = np.einsum("tij,ti->tj", rot, local)       # F = sum_i F_i' e_i'
+        vec, flipped = _orient(vec, ctx["axis"])
+        return ForceData(time_s=s.time, opening_n=np.abs(col("total_force")), vector_n=vec,
+                         source=f"{s.path.name}: total_force of section {sid} ({why}); "
+                                f"components in the local frame of {frame} turned into the "
+                                "deck frame with its rbdout direction cosines (row i = local "
+                                "axis i in deck coordinates, assumed)"
+                                + ("; sign flipped to point downstream" if flipped else ""))
     if frame:
         # components in a moving (or unknown) local frame are not deck-frame vectors: the
         # orientation history of that body is not in secforc, so only the magnitude is used
@@ -135,6 +146,32 @@ def _from_secforc(h: dict[str, TimeHistory], ctx: dict) -> ForceData | None:
     return ForceData(time_s=s.time, opening_n=np.abs(col("total_force")), vector_n=vec,
                      source=f"{s.path.name}: total_force of section {sid} ({why})"
                             + ("; sign flipped to point downstream" if flipped else ""))
+
+
+def _body_axes(rb: TimeHistory | None, frame: str, time: NDArray) -> NDArray | None:
+    """Local axes (n, 3, 3) of a rigid body at ``time`` from rbdout's direction cosines.
+
+    Row i of rbdout's matrix is taken as local axis i in deck coordinates (said in the force
+    source); None when the frame is not a rigid body's or rbdout lacks its cosines or times.
+    """
+    if rb is None or not frame.startswith("rigid body "):
+        return None
+    body = int(frame.split()[-1])
+    names = [f"dircos_{i}{j}" for i in "123" for j in "123"]
+    if not set(names) <= set(rb.channels) or rb.n_times < 2:
+        return None
+    if time.size and (time.min() < rb.time.min() - 1e-12 or time.max() > rb.time.max() + 1e-12):
+        return None
+    cols = []
+    for n in names:
+        ch = rb.channel(n)
+        if ch.ids is not None and body not in set(int(i) for i in ch.ids):
+            return None
+        cols.append(np.interp(time, rb.time, ch.column(body)))
+    m = np.stack(cols, axis=1).reshape(-1, 3, 3)
+    # linear interpolation of a rotation shrinks it: re-orthonormalise (polar factor)
+    u, _, vt = np.linalg.svd(m)
+    return u @ vt
 
 
 _LOCAL = re.compile(r"^\s*(?P<kind>rb|ac|cs|cid)\s*id\s*=\s*(?P<id>\d+)", re.I)
