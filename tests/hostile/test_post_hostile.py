@@ -280,3 +280,14 @@ def test_case_id_rule_is_the_decks_rule():
     from parafsi.lsdyna_decks.sweep import _CASE_ID_RE
 
     assert CASE_ID_RE.pattern == _CASE_ID_RE.pattern
+
+
+def test_secondary_broken_file_is_listed_without_failing(tmp_path, capsys):
+    run = _fsi_run(tmp_path / "run")
+    (run / "glstat").write_text(" title\n garbage that is no glstat\n time....... 1.0\n"
+                                " kinetic energy....... x\n more\n")
+    out = tmp_path / "out"
+    assert main(["post", str(run), "-o", str(out), "--no-plot"]) == 0
+    row = _rows(out / "summary.csv")[0]
+    assert "not read:" in row["reason"] and "glstat" in row["reason"]
+    assert float(row["peak_force_n"]) == pytest.approx(R.PEAK_N, rel=2e-3)

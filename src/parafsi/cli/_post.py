@@ -319,7 +319,8 @@ def run(args: argparse.Namespace) -> int:
     The output folder is locked for the run (``.parafsi-post.lock``: a second post into it
     is refused, the lock of an interrupted one is taken over); the case folders are written
     into a hidden staging folder and moved in at the end, the summary last, so a folder is
-    never a mix of two posts. Returns 2 (after writing) when a run could not be read.
+    never a mix of two posts. Returns 2 (after writing) when a run could not be read, or
+    gave neither a force nor an area because some of its files could not be read.
     """
     from ..postprocess._area import check_resolution
 
@@ -362,7 +363,7 @@ def _post(args: argparse.Namespace, opts: _Options, out: Path, dirs: list[Path],
     n_metrics = 0
     lines = []
     unreadable: list[str] = []
-    damaged: list[str] = []     # read, but some of their files could not be
+    damaged: list[str] = []     # no force and no area because files could not be read
     for d, (result, metrics, reason) in zip(dirs, _measure_all(dirs, opts, args),
                                              strict=True):
         if result is None:
@@ -372,8 +373,9 @@ def _post(args: argparse.Namespace, opts: _Options, out: Path, dirs: list[Path],
             lines.append(f"{label:28s} {'?':8s} {'unknown':10s} {reason}")
             unreadable.append(str(d))
             continue
-        if result.problems:
-            damaged.append(str(d))
+        if result.problems and not (result.has("opening_force_n")
+                                    or result.has("projected_area_m2")):
+            damaged.append(str(d))    # nothing usable: its files could not be read
         name, id_note = _folder_name(result.case_id, used)
         names.append(name)
         row = summary_row(result, metrics, reason="; ".join(x for x in (id_note, reason) if x))
@@ -422,7 +424,8 @@ def _post(args: argparse.Namespace, opts: _Options, out: Path, dirs: list[Path],
                         + ", ".join(unreadable[:5]) + (" ..." if len(unreadable) > 5 else "")
                         + ")")
         if damaged:
-            what.append(f"{len(damaged)} run(s) have files that could not be read ("
+            what.append(f"{len(damaged)} run(s) gave nothing usable because files could "
+                        "not be read ("
                         + ", ".join(damaged[:5]) + (" ..." if len(damaged) > 5 else "") + ")")
         print(f"error: of {len(rows)} runs, {' and '.join(what)}; every run is listed in "
               f"{summary} with its status and reason", file=sys.stderr)
