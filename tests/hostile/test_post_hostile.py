@@ -245,10 +245,12 @@ def test_lasso_tracebacks_do_not_reach_the_terminal(tmp_path, shared_fixtures):
     assert "lasso-python" in proc.stdout            # lasso's complaint is a note of the run
 
 
-def test_empty_out_is_an_error(tmp_path, capsys):
+def test_empty_out_is_an_error(tmp_path, capsys, monkeypatch):
     run = _embedded(tmp_path / "run")
+    monkeypatch.chdir(tmp_path / "run")       # '' would be the working folder
     assert main(["post", str(run), "-o", ""]) == 2
     _one_error_line(capsys.readouterr().err)
+    assert not (tmp_path / "run" / "summary.csv").exists()
 
 
 def test_dbfsi_without_titles_and_missing_family_member_are_said(tmp_path, capsys):
