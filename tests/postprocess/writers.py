@@ -122,7 +122,9 @@ def sbtout(path: Path, times, belts: dict[int, tuple[np.ndarray, np.ndarray]], *
 
 def rbdout(path: Path, times, bodies: dict[int, dict[str, np.ndarray]], *,
            nodal: tuple[int, ...] = ()) -> Path:
-    """bodies: id -> {"x": (n,3), "d": (n,6), "v": (n,6), "a": (n,6)}."""
+    """bodies: id -> {"x": (n,3), "d": (n,6), "v": (n,6), "a": (n,6)[, "R": (n,3,3)]}.
+
+    ``R``: the direction-cosine rows (identity by default)."""
     lines = header()
     for k, t in enumerate(times):
         lines += ["1", "", f"  r i g i d   b o d y   m o t i o n   a t  cycle={100 * k:8d}"
@@ -138,9 +140,9 @@ def rbdout(path: Path, times, bodies: dict[int, dict[str, np.ndarray]], *,
                       " accelerations:  " + "".join(e(v, 12, 4) for v in q["a"][k]),
                       "", "principal or user defined local coordinate direction vectors",
                       "                     a           b           c",
-                      "     row 1" + "".join(e(v, 15, 4) for v in (1, 0, 0)),
-                      "     row 2" + "".join(e(v, 15, 4) for v in (0, 1, 0)),
-                      "     row 3" + "".join(e(v, 15, 4) for v in (0, 0, 1)), "",
+                      *(f"     row {r + 1}" + "".join(e(float(v), 15, 4) for v in (
+                          q["R"][k][r] if "R" in q else np.eye(3)[r])) for r in range(3)),
+                      "",
                       " output in principal or user defined local coordinate directions",
                       "                      a           b           c          a-rot"
                       "       b-rot       c-rot",
@@ -260,8 +262,12 @@ def messag(path: Path, *, end: str, endtim: float = 1.0, last_t: float = 1.0,
 
 def d3plot(path: Path, states, shells, times, *, part_index=None, part_ids=(1,),
            titles=("canopy disk",), double: bool = False, numbering: bool = True,
-           single_file: bool = False, alive=None) -> Path:
-    """Write a d3plot family with lasso-python (node positions per state)."""
+           single_file: bool = False, alive=None, title_ids=None) -> Path:
+    """Write a d3plot family with lasso-python (node positions per state).
+
+    ``title_ids``: the ids the part-title section numbers its titles with (default the part
+    ids; ``range(1, n + 1)`` writes the ordinal numbering some R14 families use).
+    """
     dyna = lasso_dyna()
     at = dyna.ArrayType
     d = dyna.D3plot()
@@ -275,7 +281,7 @@ def d3plot(path: Path, states, shells, times, *, part_index=None, part_ids=(1,),
         part_index if part_index is not None else np.zeros(len(shells), int))
     if numbering:
         d.arrays[at.part_ids] = np.asarray(part_ids)
-    d.arrays[at.part_titles_ids] = np.asarray(part_ids)
+    d.arrays[at.part_titles_ids] = np.asarray(part_ids if title_ids is None else title_ids)
     d.arrays[at.part_titles] = np.array([t.encode().ljust(72) for t in titles])
     d.arrays[at.global_timesteps] = np.asarray(times, dtype=ftype)
     d.arrays[at.node_displacement] = states

@@ -18,6 +18,7 @@ import numpy as np
 
 from .._exceptions import ReadError
 from ._ascii import ASCII_FORMATS
+from ._channels import dimension_of
 from ._history import Channel, TimeHistory
 from ._lasso import lasso_dyna
 
@@ -35,6 +36,11 @@ _RENAME = {
               "gx": "x_force_local", "gy": "y_force_local", "gz": "z_force_local",
               "Ptmp": "temperature", "PDt": "temperature_rate", "mx": "x_moment",
               "my": "y_moment", "mz": "z_moment"},
+    "sleout": {"slave": "surfa_energy", "master": "surfb_energy",
+               "friction_energy": "frictional_energy", "total_slave": "total_surfa_energy",
+               "total_master": "total_surfb_energy",
+               "total_friction": "total_frictional_energy"},
+    "swforc": {"axial": "axial_force", "shear": "shear_force"},
     "nodfor": {"xforce": "x_force", "yforce": "y_force", "zforce": "z_force",
                "xtotal": "x_total", "ytotal": "y_total", "ztotal": "z_total",
                "etotal": "e_total", "xlocal": "x_local", "ylocal": "y_local",
@@ -189,7 +195,7 @@ def _read_branch(b, path: tuple[str, ...], first: Path):
                 col_ids = np.asarray(meta_vals[var], dtype=np.int64).reshape(-1)
         if arr.ndim == 1 and col_ids.size == 1:
             arr = arr[:, None]
-        dim = dims.get(cname, "unknown")
+        dim = dims.get(cname) or dimension_of(cname)
         if arr.ndim == 1:
             channels[cname] = Channel(values=arr, ids=None, dimension=dim)
         elif top == "rcforc" and side.size == arr.shape[1]:
@@ -209,10 +215,34 @@ def _read_branch(b, path: tuple[str, ...], first: Path):
         width = len(text) // max(len(lids), 1) if len(lids) else 0
         for k, lid in enumerate(lids):
             legend[int(lid)] = text[k * width:(k + 1) * width].strip() if width else ""
+    meta: dict[str, object] = {"branch": branch, "files": [str(first)]}
+    frames = _frames(meta_vals, ids)
+    if frames:
+        meta["frames"] = frames
     hist = TimeHistory(file_type=top if branch not in ("elout/beam", "jntforc/joints")
                        else _ASCII_EQUIVALENT[branch], path=first, backend="binout",
                        time=time, channels=channels, legend=legend,
                        title=str(meta_vals.get("title", "")).strip(),
                        version=str(meta_vals.get("version", "")).strip(),
-                       meta={"branch": branch, "files": [str(first)]})
+                       meta=meta)
     yield branch, hist
+
+
+#: binout metadata of a local output frame per entity -> the ASCII file's frame label.
+_FRAME_VARS = (("rigidbody", "rb ID"), ("accelerometer", "ac ID"),
+               ("coordinate_system", "cs ID"))
+
+
+def _frames(meta_vals: dict[str, object], ids: np.ndarray) -> dict[int, str]:
+    """Entity id -> frame label (``rb ID = 5``) for entities written in a local frame."""
+    out: dict[int, str] = {}
+    for var, label in _FRAME_VARS:
+        if var not in meta_vals:
+            continue
+        vals = np.asarray(meta_vals[var]).reshape(-1)
+        if vals.size != ids.size or vals.dtype.kind not in "iuf":
+            continue
+        for i, v in zip(ids, vals, strict=True):
+            if int(v) != 0 and int(i) not in out:
+                out[int(i)] = f"{label} = {int(v)}"
+    return out
