@@ -32,6 +32,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
                                 "model) from a summary dir; report and plots"),
     "predict": ("parafsi.cli._predict", "9-DOF impact prediction, Monte Carlo target circle "
                                         "and GO/NO-GO release decision"),
+    "plan": ("parafsi.cli._plan", "where to release: release regions (GO rule and "
+                                  "probability of landing inside), CARP, release window"),
     "watch": ("parafsi.cli._watch", "online ground station: live GPS and wind in, impact "
                                     "circle and GO/NO-GO per fix out (JSON lines)"),
     "demo": ("parafsi.cli._demo", "the whole chain on the bundled example (meshes, decks, "

@@ -560,3 +560,7 @@ class DescentSection(Section):
     go_threshold: float = param(0.8, low=0.0, high=1.0,
                                 doc="GO when this fraction of the predicted circle lies in "
                                     "the landing area (seed: 80 %).")
+    landing_probability: float = param(0.95, low=0.5, high=1.0,
+                                       doc="parafsi plan: level of the probability release "
+                                           "region (fraction of Monte Carlo impacts inside "
+                                           "the landing area).")
