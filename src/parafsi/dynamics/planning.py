@@ -227,6 +227,8 @@ def _scan_intervals(area: CircleArea | PolygonArea, y: NDArray[np.float64]
     with np.errstate(divide="ignore", invalid="ignore"):
         x = x1 + (yy - y1) * (x2 - x1) / (y2 - y1)
     x = np.sort(np.where(crosses, x, np.nan), axis=-1)   # NaN last; crossings come in pairs
+    if x.shape[-1] % 2:
+        x = np.concatenate([x, np.full((*x.shape[:-1], 1), np.nan)], axis=-1)
     return x[..., 0::2], x[..., 1::2]
 
 
@@ -535,6 +537,9 @@ class Plan:
         Wall time of the grid evaluation after the cloud(s) [s].
     cloud_seconds : float
         Wall time of the Monte Carlo run(s) [s].
+    windows : dict
+        ``{"go_rule": ReleaseWindow | None, "probability": ...}`` along the carrier's
+        track through the CARP; empty for a carrier at rest.
     """
 
     frame: LocalFrame
