@@ -139,6 +139,8 @@ def _plot(path: Path, result, prediction, area, decision) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``parafsi predict``."""
+    import dataclasses
+
     from .._io import atomic_write_json
     from ..config import load_sweep
     from ..dynamics import (
@@ -165,10 +167,9 @@ def run(args: argparse.Namespace) -> int:
     model = args.model or d.model
     mc = MonteCarloSettings.from_case(cfg)
     if args.samples is not None or args.seed is not None:
-        mc = MonteCarloSettings(n_samples=mc.n_samples if args.samples is None
-                                else args.samples,
-                                seed=mc.seed if args.seed is None else args.seed,
-                                probability=mc.probability, time_step_s=mc.time_step_s)
+        mc = dataclasses.replace(mc, n_samples=mc.n_samples if args.samples is None
+                                 else args.samples,
+                                 seed=mc.seed if args.seed is None else args.seed)
     result = DescentSimulation(system, table, wind=wind, atmosphere=atmosphere,
                                model=model).run(release)
     with progress_bar("Monte Carlo", quiet=getattr(args, "quiet", False)) as progress:

@@ -553,6 +553,9 @@ class DescentSection(Section):
     # --- Monte Carlo and decision
     mc_samples: int = param(1000, minimum=10, doc="Monte Carlo samples.")
     mc_seed: int = param(20240501, minimum=0, doc="Seed of the Monte Carlo (reproducible).")
+    mc_sampling: str = param("pseudo", choices=("pseudo", "sobol"),
+                             doc="Monte Carlo draws: pseudo-random, or scrambled Sobol "
+                                 "(quasi-Monte Carlo; fewer samples for the same error).")
     mc_time_step_s: float = param(0.02, unit="s", rule="positive",
                                   doc="Fixed RK4 step of the Monte Carlo (convergence test "
                                       "in tests/dynamics/test_montecarlo.py).")

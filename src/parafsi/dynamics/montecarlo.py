@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 from .._exceptions import ParameterError, SimulationError
 from .._validation import check_integer, check_interval, check_nonnegative, check_positive
 from . import _kernels as kn
+from ._qmc import KL_LEADING_MODES, SAMPLINGS, normal_streams
 from .atmosphere import Atmosphere, UniformAtmosphere
 from .geodesy import LocalFrame
 from .parameters import DelayTrigger, DescentSystem, Release
@@ -142,6 +143,9 @@ class MonteCarloSettings:
         (tests/dynamics/test_montecarlo.py).
     t_max_s : float, default: 600.0
         Samples without impact by then count as failed [s].
+    sampling : {"pseudo", "sobol"}, default: "pseudo"
+        Pseudo-random streams, or one scrambled Sobol point set (quasi-Monte Carlo,
+        :mod:`parafsi.dynamics._qmc`; powers of two for ``n_samples`` keep its balance).
     """
 
     n_samples: int = 1000
@@ -149,8 +153,12 @@ class MonteCarloSettings:
     probability: float = 0.95
     time_step_s: float = 0.02
     t_max_s: float = 600.0
+    sampling: str = "pseudo"
 
     def __post_init__(self) -> None:
+        if self.sampling not in SAMPLINGS:
+            raise ParameterError(f"MonteCarloSettings: 'sampling' must be one of "
+                                 f"{', '.join(SAMPLINGS)}. Got {self.sampling!r}.")
         check_integer("MonteCarloSettings", "n_samples", self.n_samples, minimum=2)
         check_integer("MonteCarloSettings", "seed", self.seed, minimum=0)
         check_interval("MonteCarloSettings", "probability", self.probability, low=0.0,
@@ -163,7 +171,7 @@ class MonteCarloSettings:
         """From the [descent] section of a :class:`parafsi.config.CaseConfig`."""
         d = case.descent
         return cls(n_samples=d.mc_samples, seed=d.mc_seed, probability=d.circle_probability,
-                   time_step_s=d.mc_time_step_s)
+                   time_step_s=d.mc_time_step_s, sampling=d.mc_sampling)
 
 
 @dataclass(frozen=True, kw_only=True, slots=True, eq=False)
@@ -228,6 +236,8 @@ class Prediction:
 def _gauss_markov(rng: np.random.Generator, n: int, n_grid: int, step_m: float,
                   length_m: float) -> NDArray[np.float64]:
     """Unit-variance exponential-correlation process in altitude, rows = samples."""
+    if hasattr(rng, "gauss_markov"):                    # quasi-random: exact KL expansion
+        return rng.gauss_markov(n, n_grid, step_m, length_m)
     a = math.exp(-step_m / length_m)
     xi = rng.standard_normal((n, n_grid))
     out = np.empty((n, n_grid))
@@ -238,11 +248,23 @@ def _gauss_markov(rng: np.random.Generator, n: int, n_grid: int, step_m: float,
     return out
 
 
+def _draw_layout(n_grid: int) -> tuple[tuple[str, int, int], ...]:
+    """The normal draws of :func:`_sample` in order, ``(label, count, leading)`` (quasi-random
+    sampling puts the leading ones of the influential inputs on the first coordinates)."""
+    lead = min(KL_LEADING_MODES, n_grid)
+    return (("release_position", 2, 2), ("release_height", 1, 1), ("release_velocity", 3, 3),
+            ("payload_mass", 1, 1), ("aero", 3, 3), ("opening_area", 1, 1),
+            ("fill_time", 1, 1), ("wind_bias", 2, 2), ("wind_error_north", n_grid, lead),
+            ("wind_error_east", n_grid, lead))
+
+
 def _sample(inputs, release: Release, wind: WindProfile, unc: Uncertainty, n: int,
-            seed: int) -> tuple[NDArray, NDArray, NDArray, float, NDArray]:
-    streams = dict(zip(_STREAMS, (np.random.default_rng(s) for s in
-                                  np.random.SeedSequence(seed).spawn(len(_STREAMS))),
-                       strict=True))
+            seed: int, sampling: str = "pseudo"
+            ) -> tuple[NDArray, NDArray, NDArray, float, NDArray]:
+    top = release.height_m + 5.0 * unc.release_height_sigma_m + 10.0
+    n_grid = math.ceil(top / PERTURBATION_STEP_M) + 1
+    streams = normal_streams(_STREAMS, seed, sampling, n,
+                             _draw_layout(n_grid if unc.wind_error_sigma_m_s > 0.0 else 0))
     y0 = np.tile(initial_state(release), (n, 1))
     r = streams["release"]
     y0[:, 0:2] += unc.release_position_sigma_m * r.standard_normal((n, 2))
@@ -267,9 +289,7 @@ def _sample(inputs, release: Release, wind: WindProfile, unc: Uncertainty, n: in
     n_fill = inputs.par[P_FILL_N]
     pars[:, P_FILL_N] = np.maximum(n_fill * (1.0 + frac * op.standard_normal(n)),
                                    0.2 * n_fill)
-    top = release.height_m + 5.0 * unc.release_height_sigma_m + 10.0
     step = PERTURBATION_STEP_M
-    n_grid = math.ceil(top / step) + 1
     w = streams["wind"]
     bias = unc.wind_bias_sigma_m_s * w.standard_normal((n, 2))
     values = np.zeros((n, 3, n_grid))
@@ -350,7 +370,8 @@ def monte_carlo(release: Release, wind: WindProfile, table: Any, system: Descent
     s = MonteCarloSettings() if settings is None else settings
     inputs = build_inputs(system, table, wind=wind, atmosphere=atmosphere, model=model)
     n = s.n_samples
-    y0, pars, anchors, _, values = _sample(inputs, release, wind, unc, n, s.seed)
+    y0, pars, anchors, _, values = _sample(inputs, release, wind, unc, n, s.seed,
+                                           sampling=s.sampling)
     trig = system.trigger
     if isinstance(trig, DelayTrigger):
         t_kind, t_val = kn.TRIGGER_DELAY, trig.delay_s
