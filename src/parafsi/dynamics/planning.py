@@ -61,6 +61,7 @@ __all__ = [
     "check_translation",
     "grid_overlap",
     "grid_probability",
+    "is_circle_area",
     "plan_release",
     "points_inside",
     "quantile_se",
@@ -195,6 +196,19 @@ class StationWinds:
 
 
 # ------------------------------------------------------------------------- area geometry
+def is_circle_area(area: Any) -> bool:
+    """A circular area (by type, or anything with a centre and a radius and no polygon).
+
+    Parameters
+    ----------
+    area : object
+        A landing area.
+    """
+    return isinstance(area, CircleArea) or (
+        not isinstance(area, PolygonArea) and hasattr(area, "radius_m")
+        and hasattr(area, "center_ne_m"))
+
+
 def _polygon_edges(area: PolygonArea) -> NDArray[np.float64]:
     """Every ring edge (x1, y1, x2, y2) [m], exterior rings counter-clockwise, holes
     clockwise (so signed sums give areas)."""
@@ -215,7 +229,7 @@ def _scan_intervals(area: CircleArea | PolygonArea, y: NDArray[np.float64]
 
     Returns arrays of shape ``y.shape + (k,)``; missing intervals are NaN.
     """
-    if isinstance(area, CircleArea):
+    if is_circle_area(area):
         cy, cx = area.center_ne_m
         s2 = area.radius_m**2 - (y - cy) ** 2
         s = np.sqrt(np.where(s2 >= 0.0, s2, np.nan))
@@ -334,7 +348,7 @@ def grid_overlap(area: CircleArea | PolygonArea, centres_ne_m: ArrayLike, radius
     check_positive("grid_overlap", "radius_m", radius_m, unit="m")
     c = np.asarray(centres_ne_m, float)
     r = float(radius_m)
-    if isinstance(area, CircleArea):
+    if is_circle_area(area):
         big = area.radius_m
         d = np.hypot(c[..., 0] - area.center_ne_m[0], c[..., 1] - area.center_ne_m[1])
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -587,7 +601,7 @@ def area_centroid_ne_m(area: CircleArea | PolygonArea) -> NDArray[np.float64]:
     area : CircleArea or PolygonArea
         The landing area.
     """
-    if isinstance(area, CircleArea):
+    if is_circle_area(area):
         return np.asarray(area.center_ne_m, float).copy()
     c = area.geometry.centroid
     return np.array([c.y, c.x])
@@ -597,7 +611,7 @@ def _grid_axes(area, offsets: NDArray, n: int, margin: float
                ) -> tuple[NDArray, NDArray]:
     """Release points p for which p + d_i can reach the area: area bounds minus the cloud's
     bounds, with a margin of ``margin`` times the span on each side."""
-    if isinstance(area, CircleArea):
+    if is_circle_area(area):
         (cn, ce), r = area.center_ne_m, area.radius_m
         lo, hi = np.array([cn - r, ce - r]), np.array([cn + r, ce + r])
     else:

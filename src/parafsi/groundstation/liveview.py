@@ -16,7 +16,7 @@ import math
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from typing import Any
@@ -55,12 +55,15 @@ class ViewSnapshot:
         The decision line as written to the decision log (``decision``, ``code``,
         ``reason``, ``impact_north_m``, ``radius_m``, ...); title, target circle,
         ``latest.json`` and the page table come from it.
+    region_rings : list of array_like, default: []
+        Outer rings of the present release region (north, east) [m] (drawn hatched).
     """
 
     area_rings: list
     area_centre: tuple[float, float]
     track: list
     record: dict[str, Any]
+    region_rings: list = field(default_factory=list)
 
 
 def render_png(snap: ViewSnapshot, path: Path) -> None:
@@ -89,6 +92,10 @@ def render_png(snap: ViewSnapshot, path: Path) -> None:
         ax.plot(ring[:, 1], ring[:, 0], color="0.3", lw=1.0, zorder=2)
         xs += list(ring[:, 1])
         ys += list(ring[:, 0])
+    for ring in snap.region_rings:
+        ring = np.asarray(ring)
+        ax.fill(ring[:, 1], ring[:, 0], facecolor="none", edgecolor="tab:orange",
+                hatch="//", lw=1.0, zorder=2, label="release region")
     if snap.track:
         tr = np.asarray(snap.track)
         ax.plot(tr[:, 1], tr[:, 0], ".-", color="tab:blue", ms=3, lw=0.8, label="balloon")
@@ -131,19 +138,41 @@ _PAGE = """<!doctype html>
 <title>parafsi watch: {decision}</title>
 <style>body{{font-family:sans-serif;margin:1em}} .GO{{color:#1a7f1a}}
 .NO-GO{{color:#b00}} td{{padding:0 .6em}}</style></head>
-<body><h1 class="{decision}">{decision}</h1><p>{reason}</p>
+<body><h1 class="{decision}">{decision}</h1><p><b>{go_in}</b></p><p>{reason}</p>
 <img src="live.png" alt="live view" style="max-width:100%">
 <table>{rows}</table></body></html>
 """
 _ROWS = ("time_utc", "fix_age_s", "overlap", "impact_lat_deg", "impact_lon_deg",
          "impact_north_m", "impact_east_m", "radius_m", "radius_probability",
-         "release_height_agl_m", "wind_source", "predictor", "seq")
+         "release_height_agl_m", "time_to_region_s", "time_in_region_s", "wind_source",
+         "predictor", "seq")
+
+
+def go_in_text(rec: dict[str, Any]) -> str:
+    """The page's time-to-go line: "GO now", "GO in N s (for M s)" or why not.
+
+    Parameters
+    ----------
+    rec : dict
+        A decision line.
+    """
+    if rec.get("decision") == "GO":
+        return "GO now"
+    ttr, tin = rec.get("time_to_region_s"), rec.get("time_in_region_s")
+    if rec.get("impact_north_m") is None:
+        return "GO in: unknown (no prediction)"
+    if ttr is None:
+        return "no GO ahead on the present track"
+    if ttr == 0:
+        return "inside the release region (GO after confirmation)"
+    return f"GO in {ttr:.0f} s" + ("" if tin is None else f" (for {tin:.0f} s)")
 
 
 def _page(rec: dict[str, Any]) -> str:
     rows = "".join(f"<tr><td>{html.escape(k)}</td><td>{html.escape(str(rec.get(k)))}</td></tr>"
                    for k in _ROWS)
     return _PAGE.format(decision=html.escape(str(rec.get("decision", "?"))),
+                        go_in=html.escape(go_in_text(rec)),
                         reason=html.escape(str(rec.get("reason", ""))), rows=rows)
 
 

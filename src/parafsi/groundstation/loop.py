@@ -52,6 +52,7 @@ from .sources import (
     layer_timeline,
     parse_source,
 )
+from .timetogo import RegionTracker
 from .wind import (
     ROUGHNESS_LENGTH_M,
     LayerStream,
@@ -286,6 +287,7 @@ class WatchLoop:
         self.decoder = GpsDecoder()
         self.estimator = ReleaseStateEstimator(area.frame, s.estimator)
         self.decider = ReleaseDecider(s.decision)
+        self._region = RegionTracker(area, s.decision.go_threshold)
         self._queue: queue.Queue = queue.Queue()
         self.counts: collections.Counter = collections.Counter()
         self._track: collections.deque = collections.deque(maxlen=s.track_points)
@@ -658,6 +660,7 @@ class WatchLoop:
                 "impact_lat_deg", "impact_lon_deg", "impact_north_m", "impact_east_m",
                 "impact_down_m", "radius_m", "radius_probability", "fall_time_s", "samples")})
             rec["predictor"] = getattr(self.predictor, "name", type(self.predictor).__name__)
+        rec.update(self._time_to_go(state, pred))
         if state is not None:
             rec.update({
                 "release_lat_deg": _deg(state.lat_rad), "release_lon_deg": _deg(state.lon_rad),
@@ -677,6 +680,27 @@ class WatchLoop:
                     "wind_top_m": None if prof is None else _num(prof.top_m, 1)})
         rec["counts"] = {k: self.counts[k] for k in sorted(self.counts)}
         return rec
+
+    def _time_to_go(self, state: ReleaseState | None, pred: Prediction | None
+                    ) -> dict[str, float | None]:
+        """``time_to_region_s`` / ``time_in_region_s`` on the present velocity (None
+        without a prediction)."""
+        none = {"time_to_region_s": None, "time_in_region_s": None}
+        if state is None or pred is None or not (state.is_finite() and pred.is_finite()):
+            return none
+        poll = self._last_poll
+        version = None if poll is None or poll.profile is None else poll.profile.version
+        try:
+            ttg = self._region.update(release_ne_m=(state.north_m, state.east_m),
+                                      centre_ne_m=pred.mean_ne_m, radius_m=pred.radius_m,
+                                      velocity_ne_m_s=(state.v_north_m_s, state.v_east_m_s),
+                                      wind_version=version)
+        except Exception:  # time-to-go is advice: a defect there never costs a decision
+            logger.exception("internal error in the time-to-go")
+            self.counts["internal_errors"] += 1
+            return none
+        return {"time_to_region_s": _num(ttg.time_to_region_s, 2),
+                "time_in_region_s": _num(ttg.time_in_region_s, 2)}
 
     def _emit(self, rec: dict[str, Any], perf_arrival: float | None) -> None:
         if perf_arrival is not None:
@@ -701,7 +725,8 @@ class WatchLoop:
             rings = self.area.outlines_ne_m()
             centre = tuple(float(c) for c in self.area.centre_ne_m)
             self._view.submit(ViewSnapshot(area_rings=rings, area_centre=centre,
-                                           track=list(self._track), record=rec))
+                                           track=list(self._track), record=rec,
+                                           region_rings=list(self._region.rings)))
         if self._on_decision is not None:
             self._on_decision(rec)
 
