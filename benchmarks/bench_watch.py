@@ -9,7 +9,12 @@ decisions; the ratios are against the baseline measured in the same run: the sam
 the closed-form analytic predictor, so the ratio is the cost of the Monte Carlo.
 
 Target (issue 8): p95 <= 1 s at 1 Hz with the Monte Carlo settings used (the sample count
-is printed with each line).
+is printed with each line). Target (issue 16): the default (128 scrambled Sobol samples)
+under 200 ms p95 at the radius accuracy of 1000 pseudo-random samples; the run prints the
+ratio of its p95 to the former default (200 pseudo-random samples), and with
+``--accuracy-repeats R`` the standard error of the 95 % radius of both the default and 1000
+pseudo-random samples from R independent scrambles/seeds (a 146 m release of the example
+case drifting with the example wind, as the example log's balloon does).
 
 Run from the repository root::
 
@@ -17,6 +22,7 @@ Run from the repository root::
     .venv/bin/python benchmarks/bench_watch.py --fixes 100 --samples 100 200 400
     .venv/bin/python benchmarks/bench_watch.py --transport udp      # lines over loopback UDP
     .venv/bin/python benchmarks/bench_watch.py --speed max          # back-to-back fixes
+    .venv/bin/python benchmarks/bench_watch.py --accuracy-repeats 8 # and the radius errors
 """
 
 from __future__ import annotations
@@ -39,7 +45,11 @@ from parafsi.groundstation import (
     WatchSettings,
     read_landing_area,
 )
-from parafsi.groundstation.dynamics_adapter import MonteCarloPredictor
+from parafsi.groundstation.dynamics_adapter import (
+    DEFAULT_WATCH_SAMPLES,
+    DEFAULT_WATCH_SAMPLING,
+    MonteCarloPredictor,
+)
 from parafsi.groundstation.predictor import analytic_predictor_from_case
 from parafsi.groundstation.sources import ReplayFile, gps_timeline
 from parafsi.surrogate import AeroTable
@@ -47,6 +57,10 @@ from parafsi.surrogate import AeroTable
 ROOT = Path(__file__).resolve().parents[1]
 EX = ROOT / "examples"
 TARGET_P95_S = 1.0
+#: Target of the default configuration (issue 16) [s].
+TARGET_DEFAULT_P95_S = 0.2
+#: The default before quasi-random sampling: samples, sampling.
+FORMER_DEFAULT = (200, "pseudo")
 PERCENTILES = (5, 25, 50, 75, 95, 99)
 
 
@@ -103,8 +117,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--area", default=str(EX / "landing_area.geojson"))
     p.add_argument("--ground-altitude", type=float, default=50.0)
     p.add_argument("--fixes", type=int, default=40, help="fixes per configuration")
-    p.add_argument("--samples", type=int, nargs="+", default=[200],
-                   help="Monte Carlo sample counts to measure")
+    p.add_argument("--samples", type=int, nargs="+", default=[],
+                   help="extra Monte Carlo sample counts to measure (with --sampling)")
+    p.add_argument("--sampling", choices=("sobol", "pseudo"), default=DEFAULT_WATCH_SAMPLING,
+                   help="sampling of the extra --samples configurations")
+    p.add_argument("--accuracy-repeats", type=int, default=0, metavar="R",
+                   help="also measure the radius standard error of the default and of 1000 "
+                        "pseudo-random samples from R repeats (0: skip)")
     p.add_argument("--speed", default="1", help="replay speed (1 = the recorded 1 Hz; max)")
     p.add_argument("--transport", choices=("replay", "udp"), default="replay")
     p.add_argument("--no-png", action="store_true", help="no live.png drawing")
@@ -116,10 +135,13 @@ def main(argv: list[str] | None = None) -> int:
     table = AeroTable.read(args.table)
     area = read_landing_area(args.area, ground_altitude_m=args.ground_altitude)
     configs = [("analytic", analytic_predictor_from_case(cfg, table))]
-    for n in args.samples:
-        mcp = MonteCarloPredictor.from_case(cfg, table, samples=n, frame=area.frame)
+    runs = [FORMER_DEFAULT, (DEFAULT_WATCH_SAMPLES, DEFAULT_WATCH_SAMPLING)]
+    runs += [(n, args.sampling) for n in args.samples]
+    for n, sampling in runs:
+        mcp = MonteCarloPredictor.from_case(cfg, table, samples=n, frame=area.frame,
+                                            sampling=sampling)
         mcp.warm_up()                            # compile/load the kernels outside the timing
-        configs.append((f"montecarlo n={n}", mcp))
+        configs.append((f"{sampling} n={n}", mcp))
     rate = ("the recorded 1 Hz" if args.speed == 1.0 else "back to back (max speed)"
             if math.isinf(args.speed) else f"{args.speed:g} x the recorded 1 Hz")
     print(f"parafsi watch latency: {args.fixes} fixes per configuration, {rate}, "
@@ -151,7 +173,43 @@ def main(argv: list[str] | None = None) -> int:
         ok = "within" if p95 <= TARGET_P95_S else "OVER"
         print(f"{name}: p95 {p95:.3f} s, {ok} the {TARGET_P95_S:g} s budget "
               f"(fixes at {rate})")
+    p95 = dict(verdicts)
+    former = f"{FORMER_DEFAULT[1]} n={FORMER_DEFAULT[0]}"
+    new = f"{DEFAULT_WATCH_SAMPLING} n={DEFAULT_WATCH_SAMPLES}"
+    if former in p95 and new in p95:
+        ok = "under" if p95[new] <= TARGET_DEFAULT_P95_S else "OVER"
+        print(f"default ({new}): p95 {1e3 * p95[new]:.0f} ms, {ok} the "
+              f"{1e3 * TARGET_DEFAULT_P95_S:.0f} ms target; ratio to the former default "
+              f"({former}): {p95[new] / p95[former]:.2f}")
+    if args.accuracy_repeats:
+        _accuracy(cfg, table, args.accuracy_repeats)
     return 0
+
+
+def _accuracy(cfg, table, repeats: int) -> None:
+    """Radius standard error of the default against 1000 pseudo-random samples."""
+    from dataclasses import replace
+
+    from parafsi.dynamics import Release, read_wind_csv
+    from parafsi.dynamics.sampling import sampling_error
+
+    mcp = MonteCarloPredictor.from_case(cfg, table)
+    wind = read_wind_csv(EX / "wind_profile.csv")
+    height = 146.0
+    rel = Release.balloon(40.0, 116.0, height, wind=wind)
+    errs = {}
+    for n, sampling in ((1000, "pseudo"), (DEFAULT_WATCH_SAMPLES, DEFAULT_WATCH_SAMPLING)):
+        t = time.perf_counter()
+        e = sampling_error(rel, wind, table, mcp.system, mcp.uncertainty,
+                           atmosphere=mcp.atmosphere, model=mcp.model, repeats=repeats,
+                           settings=replace(mcp.settings, n_samples=n, sampling=sampling))
+        errs[sampling] = e
+        print(f"radius at {height:.0f} m, {sampling} n={n}: {e.radius_mean_m:.3f} m, "
+              f"standard error {e.radius_se_m:.3f} m ({100 * e.radius_relative_se:.2f} %) "
+              f"from {repeats} repeats ({(time.perf_counter() - t) / repeats:.2f} s per run)")
+    ratio = errs[DEFAULT_WATCH_SAMPLING].radius_se_m / errs["pseudo"].radius_se_m
+    print(f"radius standard error, default / 1000 pseudo-random: {ratio:.2f} "
+          f"({'as accurate or better' if ratio <= 1.0 else 'LESS accurate'})")
 
 
 if __name__ == "__main__":

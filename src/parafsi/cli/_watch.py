@@ -33,7 +33,8 @@ def _montecarlo(cfg: Any, table: Any, args: argparse.Namespace, area: Any) -> An
     from ..groundstation.dynamics_adapter import MonteCarloPredictor
 
     return MonteCarloPredictor.from_case(cfg, table, samples=args.samples, seed=args.seed,
-                                         model=args.model, frame=area.frame)
+                                         model=args.model, frame=area.frame,
+                                         sampling=getattr(args, "sampling", None))
 
 
 #: --predictor name -> builder(case, table, args, area).
@@ -96,8 +97,10 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                       help="montecarlo: 9-DOF Monte Carlo of parafsi.dynamics (default); "
                            "analytic: closed-form drift (fast baseline)")
     pred.add_argument("--samples", type=int, default=None, metavar="N",
-                      help="Monte Carlo samples per prediction (default 200, see "
+                      help="Monte Carlo samples per prediction (default 128, see "
                            "docs/groundstation.md for the latency budget)")
+    pred.add_argument("--sampling", choices=("sobol", "pseudo"), default=None,
+                      help="Monte Carlo draws: scrambled Sobol (default) or pseudo-random")
     pred.add_argument("--seed", type=int, default=None,
                       help="Monte Carlo seed (default descent.mc_seed)")
     pred.add_argument("--model", choices=("9dof", "6dof", "3dof"), default=None,

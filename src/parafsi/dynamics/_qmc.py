@@ -39,6 +39,22 @@ PRIORITY = ("wind_bias", "wind_error_north", "wind_error_east", "release_positio
             "release_height")
 #: Extra Sobol coordinates for draws not listed in the layout.
 SLACK = 32
+#: The Karhunen-Loeve factor is computed for level counts rounded up to a multiple of this
+#: (and the process cut to the levels needed: a stationary process restricted to fewer
+#: levels keeps its covariance), so a release height that wanders by a few metres between
+#: fixes reuses the cached factor.
+KL_BLOCK = 64
+
+
+def kl_levels(n_grid: int) -> int:
+    """Levels of the Karhunen-Loeve factor used for ``n_grid`` levels.
+
+    Parameters
+    ----------
+    n_grid : int
+        Levels needed.
+    """
+    return KL_BLOCK * math.ceil(max(n_grid, 1) / KL_BLOCK)
 
 
 @functools.lru_cache(maxsize=16)
@@ -137,8 +153,9 @@ class SobolNormals:
         length_m : float
             Correlation length [m].
         """
-        xi = self.standard_normal((n, n_grid))
-        return xi @ gauss_markov_kl(n_grid, step_m, length_m).T
+        full = kl_levels(n_grid)
+        xi = self.standard_normal((n, full))
+        return xi @ gauss_markov_kl(full, step_m, length_m)[:n_grid].T
 
 
 def sobol_columns(layout: tuple[tuple[str, int, int], ...]) -> NDArray[np.int64]:

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from .._exceptions import ParameterError, SimulationError
 from .._validation import check_integer, check_interval, check_nonnegative, check_positive
 from . import _kernels as kn
-from ._qmc import KL_LEADING_MODES, SAMPLINGS, normal_streams
+from ._qmc import KL_LEADING_MODES, SAMPLINGS, kl_levels, normal_streams
 from .atmosphere import Atmosphere, UniformAtmosphere
 from .geodesy import LocalFrame
 from .parameters import DelayTrigger, DescentSystem, Release
@@ -251,11 +251,11 @@ def _gauss_markov(rng: np.random.Generator, n: int, n_grid: int, step_m: float,
 def _draw_layout(n_grid: int) -> tuple[tuple[str, int, int], ...]:
     """The normal draws of :func:`_sample` in order, ``(label, count, leading)`` (quasi-random
     sampling puts the leading ones of the influential inputs on the first coordinates)."""
-    lead = min(KL_LEADING_MODES, n_grid)
+    lead, full = min(KL_LEADING_MODES, n_grid), (kl_levels(n_grid) if n_grid else 0)
     return (("release_position", 2, 2), ("release_height", 1, 1), ("release_velocity", 3, 3),
             ("payload_mass", 1, 1), ("aero", 3, 3), ("opening_area", 1, 1),
-            ("fill_time", 1, 1), ("wind_bias", 2, 2), ("wind_error_north", n_grid, lead),
-            ("wind_error_east", n_grid, lead))
+            ("fill_time", 1, 1), ("wind_bias", 2, 2), ("wind_error_north", full, lead),
+            ("wind_error_east", full, lead))
 
 
 def _sample(inputs, release: Release, wind: WindProfile, unc: Uncertainty, n: int,

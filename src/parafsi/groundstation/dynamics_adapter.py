@@ -23,13 +23,16 @@ from ..dynamics.geodesy import LocalFrame
 from ..dynamics.wind import WindProfile
 from .predictor import Prediction, ReleaseState
 
-__all__ = ["DEFAULT_WATCH_SAMPLES", "MonteCarloPredictor"]
+__all__ = ["DEFAULT_WATCH_SAMPLES", "DEFAULT_WATCH_SAMPLING", "MonteCarloPredictor"]
 
-#: Monte Carlo samples per prediction in the online loop. 200 samples of the 9-DOF model take
-#: about 0.3 s on one core of the reference machine (benchmarks/bench_watch.py), inside the
-#: 1 s budget of a 1 Hz receiver with room for a busy machine; the 95 % radius then carries a
-#: sampling error of a few per cent.
-DEFAULT_WATCH_SAMPLES = 200
+#: Monte Carlo samples per prediction in the online loop, drawn quasi-randomly
+#: (:data:`DEFAULT_WATCH_SAMPLING`): 128 scrambled Sobol samples give the 95 % radius of the
+#: seed's drops with a smaller standard error than 1000 pseudo-random ones
+#: (benchmarks/bench_sampling.py, docs/validation.md) at an eighth of the cost
+#: (benchmarks/bench_watch.py).
+DEFAULT_WATCH_SAMPLES = 128
+#: Sampling of the online Monte Carlo (``MonteCarloSettings.sampling``).
+DEFAULT_WATCH_SAMPLING = "sobol"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -69,17 +72,20 @@ class MonteCarloPredictor:
     @classmethod
     def from_case(cls, case: Any, table: Any, *, samples: int | None = None,
                   seed: int | None = None, model: str | None = None,
-                  frame: LocalFrame | None = None) -> MonteCarloPredictor:
+                  frame: LocalFrame | None = None,
+                  sampling: str | None = None) -> MonteCarloPredictor:
         """Build from a :class:`parafsi.config.CaseConfig` (its ``[descent]`` section) and an
-        AeroTable; ``samples`` defaults to :data:`DEFAULT_WATCH_SAMPLES` (the case's
-        ``mc_samples`` is sized for offline ``parafsi predict``)."""
+        AeroTable; ``samples`` defaults to :data:`DEFAULT_WATCH_SAMPLES` and ``sampling`` to
+        :data:`DEFAULT_WATCH_SAMPLING` (the case's ``mc_samples`` and ``mc_sampling`` are
+        sized for offline ``parafsi predict``)."""
         from ..dynamics import Atmosphere, DescentSystem
         from ..dynamics.montecarlo import MonteCarloSettings, Uncertainty
 
         n = DEFAULT_WATCH_SAMPLES if samples is None else check_integer(
             "MonteCarloPredictor", "samples", samples, minimum=2)
         mc = MonteCarloSettings.from_case(case)
-        mc = replace(mc, n_samples=n, seed=mc.seed if seed is None else seed)
+        mc = replace(mc, n_samples=n, seed=mc.seed if seed is None else seed,
+                     sampling=DEFAULT_WATCH_SAMPLING if sampling is None else sampling)
         d = case.descent
         return cls(table=table, system=DescentSystem.from_case(case),
                    uncertainty=Uncertainty.from_case(case), settings=mc,
