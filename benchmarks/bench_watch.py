@@ -9,7 +9,7 @@ decisions; the ratios are against the baseline measured in the same run: the sam
 the closed-form analytic predictor, so the ratio is the cost of the Monte Carlo.
 
 Target (issue 8): p95 <= 1 s at 1 Hz with the Monte Carlo settings used (the sample count
-is printed with each line). Target (issue 16): the default (128 scrambled Sobol samples)
+is printed with each line). Target (issue 16): the default (256 scrambled Sobol samples)
 under 200 ms p95 at the radius accuracy of 1000 pseudo-random samples; the run prints the
 ratio of its p95 to the former default (200 pseudo-random samples), and with
 ``--accuracy-repeats R`` the standard error of the 95 % radius of both the default and 1000

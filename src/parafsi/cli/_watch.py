@@ -97,7 +97,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                       help="montecarlo: 9-DOF Monte Carlo of parafsi.dynamics (default); "
                            "analytic: closed-form drift (fast baseline)")
     pred.add_argument("--samples", type=int, default=None, metavar="N",
-                      help="Monte Carlo samples per prediction (default 128, see "
+                      help="Monte Carlo samples per prediction (default 256, see "
                            "docs/groundstation.md for the latency budget)")
     pred.add_argument("--sampling", choices=("sobol", "pseudo"), default=None,
                       help="Monte Carlo draws: scrambled Sobol (default) or pseudo-random")

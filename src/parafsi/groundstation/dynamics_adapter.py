@@ -26,11 +26,11 @@ from .predictor import Prediction, ReleaseState
 __all__ = ["DEFAULT_WATCH_SAMPLES", "DEFAULT_WATCH_SAMPLING", "MonteCarloPredictor"]
 
 #: Monte Carlo samples per prediction in the online loop, drawn quasi-randomly
-#: (:data:`DEFAULT_WATCH_SAMPLING`): 128 scrambled Sobol samples give the 95 % radius of the
-#: seed's drops with a smaller standard error than 1000 pseudo-random ones
-#: (benchmarks/bench_sampling.py, docs/validation.md) at an eighth of the cost
-#: (benchmarks/bench_watch.py).
-DEFAULT_WATCH_SAMPLES = 128
+#: (:data:`DEFAULT_WATCH_SAMPLING`): 256 scrambled Sobol samples give the 95 % radius of the
+#: seed's drops (146 m and 251 m) with a standard error no larger than 1000 pseudo-random
+#: ones (benchmarks/bench_sampling.py, benchmarks/bench_watch.py --accuracy-repeats;
+#: docs/validation.md) at a quarter of the cost; 128 were enough at 251 m but not at 146 m.
+DEFAULT_WATCH_SAMPLES = 256
 #: Sampling of the online Monte Carlo (``MonteCarloSettings.sampling``).
 DEFAULT_WATCH_SAMPLING = "sobol"
 
