@@ -30,7 +30,7 @@ from parafsi.dynamics import (
     Uncertainty,
     monte_carlo,
     read_landing_area,
-    read_wind_csv,
+    read_wind_file,
 )
 from parafsi.dynamics.sampling import samples_for, sampling_error
 from parafsi.surrogate import AeroTable
@@ -48,7 +48,7 @@ def main() -> None:
     cfg = load_sweep(EXAMPLES / "paper_dgb.toml").base
     d = cfg.descent
     table = AeroTable.read(EXAMPLES / "aero_table")
-    wind = read_wind_csv(EXAMPLES / "wind_profile.csv")
+    wind = read_wind_file(EXAMPLES / "wind_profile.csv")
     system = DescentSystem.from_case(cfg)
     atm = Atmosphere(ground_pressure_pa=d.ground_pressure_pa,
                      ground_temperature_k=d.ground_temperature_k)

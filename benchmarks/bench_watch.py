@@ -190,11 +190,11 @@ def _accuracy(cfg, table, repeats: int) -> None:
     """Radius standard error of the default against 1000 pseudo-random samples."""
     from dataclasses import replace
 
-    from parafsi.dynamics import Release, read_wind_csv
+    from parafsi.dynamics import Release, read_wind_file
     from parafsi.dynamics.sampling import sampling_error
 
     mcp = MonteCarloPredictor.from_case(cfg, table)
-    wind = read_wind_csv(EX / "wind_profile.csv")
+    wind = read_wind_file(EX / "wind_profile.csv")
     height = 146.0
     rel = Release.balloon(40.0, 116.0, height, wind=wind)
     errs = {}

@@ -311,7 +311,7 @@ def run(args: argparse.Namespace) -> int:
 
     from .._io import atomic_write_json
     from ..config import load_sweep
-    from ..dynamics import Atmosphere, DescentSystem, LocalFrame, read_wind_csv
+    from ..dynamics import Atmosphere, DescentSystem, LocalFrame, read_wind_file
     from ..dynamics.montecarlo import MonteCarloSettings, Uncertainty
     from ..dynamics.planning import check_translation, plan_release
     from ..surrogate import AeroTable
@@ -328,7 +328,7 @@ def run(args: argparse.Namespace) -> int:
     cfg = _pick_case(sweep)
     d = cfg.descent
     table = AeroTable.read(args.table)
-    wind = read_wind_csv(args.wind, roughness_length_m=d.wind_roughness_length_m)
+    wind = read_wind_file(args.wind, roughness_length_m=d.wind_roughness_length_m)
     carrier = _carrier(args, d)
     frame, area = _load_area(args, lambda la, lo: LocalFrame(latitude_deg=la,
                                                              longitude_deg=lo))
