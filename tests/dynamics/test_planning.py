@@ -37,8 +37,9 @@ HEIGHT_M = 146.0
 
 def uniform_wind(vn: float, ve: float) -> WindProfile:
     # levels from the ground up: no log-law layer, the same wind at every height
-    return WindProfile(altitude_m=np.array([0.0, 2000.0]), north_m_s=np.array([vn, vn]),
-                       east_m_s=np.array([ve, ve]))
+    levels = np.arange(0.0, 501.0, 100.0)
+    return WindProfile(altitude_m=levels, north_m_s=np.full(levels.size, vn),
+                       east_m_s=np.full(levels.size, ve))
 
 
 def holed_area() -> PolygonArea:
@@ -265,6 +266,9 @@ def test_bad_parameters():
         Carrier(kind="rocket")
     with pytest.raises(ParameterError, match="height_m"):
         plan_release(holed_area(), FRAME, -5.0, WindProfile.calm(), AERO, SYSTEM)
+    with pytest.raises(ParameterError, match="does not cover"):
+        plan_release(holed_area(), FRAME, 400.0, WindProfile.from_speed_direction(
+            [10.0, 100.0], [3.0, 4.0], [0.0, 0.0]), AERO, SYSTEM)
     with pytest.raises(ParameterError, match="positions"):
         StationWinds(positions_ne_m=[[0.0, 0.0]], profiles=[])
 

@@ -692,6 +692,12 @@ def plan_release(area: CircleArea | PolygonArea, frame: LocalFrame, height_m: fl
     Returns
     -------
     Plan
+
+    Raises
+    ------
+    ParameterError
+        Bad parameters, or a wind profile that does not cover ``height_m`` (the GO rule's
+        wind coverage, :meth:`WindProfile.coverage`).
     """
     check_positive("plan_release", "height_m", height_m, unit="m")
     check_interval("plan_release", "go_threshold", go_threshold, low=0.0, high=1.0)
@@ -702,6 +708,13 @@ def plan_release(area: CircleArea | PolygonArea, frame: LocalFrame, height_m: fl
     carrier = Carrier() if carrier is None else carrier
     s = MonteCarloSettings() if settings is None else settings
     varying = isinstance(wind, StationWinds)
+    for prof in (wind.profiles if varying else (wind,)):
+        cover = prof.coverage(height_m)
+        if not cover.ok:
+            raise ParameterError(
+                f"plan_release: the wind profile does not cover the release height "
+                f"{height_m:g} m ({cover.reason}); the GO rule of parafsi predict and watch "
+                f"is NO-GO ({cover.code}) there, so no release region can be planned.")
     if varying:
         method, why = METHOD_DIRECT, ("the wind varies horizontally (station profiles), so "
                                       "the impact cloud does not move rigidly with the "
