@@ -80,3 +80,17 @@ def test_plan_bad_inputs(tmp_path, capsys):
     assert not (tmp_path / "c").exists()
     with pytest.raises(SystemExit):
         main([*BASE, "--height", "100", "-o", str(tmp_path / "d")])     # no area
+
+
+def test_plan_direct_grid_is_stated(tmp_path, capsys):
+    out = tmp_path / "direct"
+    code = main(["-q", *BASE, "--area-circle", "40.0,116.0,40", "--height", "150",
+                 "--samples", "20", "--model", "3dof", "--direct", "--direct-grid", "4",
+                 "-o", str(out)])
+    assert code == 0
+    doc = json.loads((out / "plan.json").read_text())
+    assert doc["method"]["name"] == "direct_grid"
+    assert doc["method"]["translation_invariant"] is False
+    assert "direct evaluation requested" in doc["method"]["reason"]
+    assert doc["method"]["checks"] == [] and doc["grid"]["n_north"] == 4
+    assert "method: direct_grid" in capsys.readouterr().out
