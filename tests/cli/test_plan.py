@@ -26,7 +26,7 @@ def test_plan_polygon_balloon(tmp_path, capsys):
     assert code == 0
     text = capsys.readouterr().out
     doc = json.loads((out / "plan.json").read_text())
-    assert doc["format"] == "parafsi.plan/1"
+    assert doc["format"] == "parafsi-plan" and doc["format_version"] == 1
     assert doc["method"]["name"] == "translated_cloud" and doc["method"]["translation_invariant"]
     assert len(doc["method"]["checks"]) == 1
     assert doc["grid"]["n_north"] == doc["grid"]["n_east"] == 80

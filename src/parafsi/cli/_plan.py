@@ -19,8 +19,9 @@ from ._predict import _floats, _pick_case
 
 __all__ = ["PLAN_FORMAT", "add_args", "plan_document", "region_geojson", "run"]
 
-#: Format tag of plan.json (docs/formats.md, "Release plan").
-PLAN_FORMAT = "parafsi.plan/1"
+#: Format tag and version of plan.json (docs/formats.md, "Release plan").
+PLAN_FORMAT = "parafsi-plan"
+PLAN_FORMAT_VERSION = 1
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -182,12 +183,14 @@ def plan_document(plan, *, case_id: str, model: str, settings, inputs: dict,
     lat, lon = plan.carp_latlon_deg
     mean = plan.carp_mean_impact_ne_m
     off = mean - plan.carp_ne_m
+    from .. import __version__
     from ..dynamics.planning import area_centroid_ne_m
 
     cen = area_centroid_ne_m(plan.area)
     car = plan.carrier
     return {
-        "format": PLAN_FORMAT, "case_id": case_id, "model": model, "inputs": inputs,
+        "format": PLAN_FORMAT, "format_version": PLAN_FORMAT_VERSION,
+        "parafsi_version": __version__, "case_id": case_id, "model": model, "inputs": inputs,
         "frame": {"origin_lat_deg": plan.frame.latitude_deg,
                   "origin_lon_deg": plan.frame.longitude_deg,
                   "note": "north/east metres on the tangent plane at the landing area's "
