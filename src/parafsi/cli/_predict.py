@@ -198,7 +198,9 @@ def run(args: argparse.Namespace) -> int:
     print(f"target circle: centre {pred.latitude_deg:.7f}, {pred.longitude_deg:.7f}, "
           f"radius {pred.radius_m:.1f} m with probability {pred.probability:.0%} "
           f"({pred.n_samples} samples, seed {mc.seed}"
-          + (f", {pred.n_failed} failed" if pred.n_failed else "") + ")")
+          + (f", {pred.n_failed} without impact under canopy, of them "
+             f"{pred.n_not_deployed} not deployed, counted outside" if pred.n_failed else "")
+          + ")")
     if decision is None:
         print("decision: no landing area given (--area or --area-circle)")
     else:

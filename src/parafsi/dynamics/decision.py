@@ -28,6 +28,7 @@ from .geodesy import LocalFrame
 __all__ = [
     "CircleArea",
     "PolygonArea",
+    "RELEASE_DECISION_CODES",
     "ReleaseDecision",
     "circle_intersection_area",
     "decide_release",
@@ -37,6 +38,8 @@ __all__ = [
     "read_landing_area",
 ]
 
+#: Every ``ReleaseDecision.code``.
+RELEASE_DECISION_CODES = ("go", "overlap_low", "area_too_small", "below_deployment_height")
 #: Segments per quarter circle of the shapely buffer (area error 0.01 %).
 QUAD_SEGMENTS = 64
 
@@ -191,6 +194,12 @@ class ReleaseDecision:
         From the predicted centre to the landing area (its centroid) [m].
     reason : str
         One sentence with the numbers behind the decision.
+    code : str
+        Machine-readable reason: ``go``, ``overlap_low``, ``area_too_small`` or
+        ``below_deployment_height`` (:data:`RELEASE_DECISION_CODES`).
+    n_not_deployed : int
+        Monte Carlo samples that reached the ground before line stretch (counted outside
+        the circle).
     """
 
     go: bool
@@ -200,6 +209,8 @@ class ReleaseDecision:
     probability: float
     distance_m: float
     reason: str
+    code: str = "go"
+    n_not_deployed: int = 0
 
 
 def decide_release(prediction, area: CircleArea | PolygonArea, *,
@@ -239,7 +250,26 @@ def decide_release(prediction, area: CircleArea | PolygonArea, *,
     bearing = math.degrees(math.atan2(off[1], off[0])) % 360.0
     p = prediction.probability
     circle = f"the {p:.0%} circle (r = {r:.1f} m)"
-    if frac >= threshold:
+    n_nd = int(getattr(prediction, "n_not_deployed", 0))
+    n_all = int(getattr(prediction, "n_samples", 0)) + int(getattr(prediction, "n_failed", 0))
+    wanted = getattr(prediction, "requested_probability", math.nan)
+    h_full = getattr(prediction, "full_inflation_height_m", None)
+    margin = getattr(prediction, "deployment_margin_m", math.nan)
+    code = "go"
+    if not getattr(prediction, "deploys", True):
+        where = ("the nominal descent lands before the end of opening"
+                 if h_full is None or math.isnan(h_full) else
+                 f"the nominal descent ends its opening {h_full:.1f} m above ground")
+        reason = (f"NO-GO: below deployment height: {where}, less than the {margin:g} m "
+                  f"margin; {n_nd} of {n_all} samples reached the ground before line "
+                  "stretch.")
+        go, code = False, "below_deployment_height"
+    elif p < wanted - 1e-12:
+        reason = (f"NO-GO: below deployment height: {n_nd} of {n_all} samples reached the "
+                  f"ground before line stretch, so no circle holds {wanted:.0%} of the "
+                  f"samples (the largest holds {p:.1%}).")
+        go, code = False, "below_deployment_height"
+    elif frac >= threshold:
         reason = (f"GO: {frac:.1%} of {circle} lies inside the landing area "
                   f"(threshold {threshold:.0%}).")
         go = True
@@ -248,14 +278,17 @@ def decide_release(prediction, area: CircleArea | PolygonArea, *,
                   f"({area.area_m2:.0f} m2) is smaller than {threshold:.0%} of the circle "
                   f"({threshold * math.pi * r * r:.0f} m2), so the criterion cannot be met "
                   "at this radius.")
-        go = False
+        go, code = False, "area_too_small"
     else:
         reason = (f"NO-GO: only {frac:.1%} of {circle} is inside the landing area "
                   f"(threshold {threshold:.0%}); the area centre is {dist:.1f} m from the "
                   f"predicted impact, bearing {bearing:.0f} deg.")
-        go = False
+        go, code = False, "overlap_low"
+    if go and n_nd:
+        reason = reason[:-1] + f"; {n_nd} of {n_all} samples did not deploy (outside)."
     return ReleaseDecision(go=go, fraction=frac, threshold=threshold, radius_m=r,
-                           probability=p, distance_m=dist, reason=reason)
+                           probability=p, distance_m=dist, reason=reason, code=code,
+                           n_not_deployed=n_nd)
 
 
 def _polygon_rings(coords: Any, frame: LocalFrame, where: str) -> list[NDArray]:

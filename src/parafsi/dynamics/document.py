@@ -57,19 +57,32 @@ def prediction_document(*, case_id: str, model: str, release: Any, result: Any,
         "nominal": {"time_s": imp.time_s, "latitude_deg": imp.latitude_deg,
                     "longitude_deg": imp.longitude_deg, "north_m": imp.north_m,
                     "east_m": imp.east_m, "velocity_ned_m_s": imp.velocity_ned_m_s.tolist(),
-                    "line_stretch_time_s": imp.line_stretch_time_s,
-                    "line_stretch_speed_m_s": imp.line_stretch_speed_m_s,
+                    "line_stretch_time_s": _finite_or_none(imp.line_stretch_time_s),
+                    "line_stretch_speed_m_s": _finite_or_none(imp.line_stretch_speed_m_s),
                     "peak_riser_force_n": riser},
         "prediction": {"latitude_deg": pred.latitude_deg, "longitude_deg": pred.longitude_deg,
                        "north_m": float(pred.mean_ne_m[0]), "east_m": float(pred.mean_ne_m[1]),
                        "covariance_m2": pred.covariance_m2.tolist(),
                        "radius_m": pred.radius_m, "probability": pred.probability,
                        "n_samples": pred.n_samples, "n_failed": pred.n_failed,
+                       "n_not_deployed": int(getattr(pred, "n_not_deployed", 0)),
+                       "n_not_inflated": int(getattr(pred, "n_not_inflated", 0)),
+                       "full_inflation_height_m": _finite_or_none(
+                           getattr(pred, "full_inflation_height_m", None)),
                        "seed": settings.seed, "time_step_s": settings.time_step_s,
                        "mean_time_s": float(np.mean(pred.times_s)),
                        "impacts_ne_m": np.round(pred.impacts_ne_m, 4).tolist()},
         "decision": None if decision is None else {
             "go": decision.go, "fraction": decision.fraction, "threshold": decision.threshold,
             "distance_m": decision.distance_m, "reason": decision.reason,
+            "code": decision.code,
             "area": "circle" if isinstance(area, CircleArea) else "polygon"},
     }
+
+
+def _finite_or_none(value) -> float | None:
+    """``value`` as float, or None when absent or not finite (JSON has no nan)."""
+    if value is None:
+        return None
+    x = float(value)
+    return x if np.isfinite(x) else None

@@ -32,13 +32,30 @@ from .atmosphere import Atmosphere, UniformAtmosphere
 from .geodesy import LocalFrame
 from .parameters import DelayTrigger, DescentSystem, Release
 from .simulation import MODELS, Impact, build_inputs, initial_state, predict_impact
-from .state import P_FILL_N, P_IW_A, P_IW_T, P_MW, P_TURB_DH, P_Z_CM, P_Z_CN, P_Z_CT, P_Z_OPEN
+from .state import (
+    P_FILL_N,
+    P_HW,
+    P_IW_A,
+    P_IW_T,
+    P_LW,
+    P_MW,
+    P_TURB_DH,
+    P_Z_CM,
+    P_Z_CN,
+    P_Z_CT,
+    P_Z_OPEN,
+)
 from .wind import PerturbationField, WindProfile, dryden_field
 
-__all__ = ["MonteCarloSettings", "Prediction", "Uncertainty", "monte_carlo"]
+__all__ = ["DEPLOYMENT_MARGIN_M", "MonteCarloSettings", "Prediction", "Uncertainty",
+           "monte_carlo"]
 
 #: Altitude step of the sampled wind-perturbation fields [m].
 PERTURBATION_STEP_M = 1.0
+#: Margin of a deployable release [m]: the nominal descent must reach full inflation with
+#: the payload's lowest point at least this high above ground, else the release is NO-GO
+#: ``below_deployment_height`` (docs/dynamics.md, "Deployment height").
+DEPLOYMENT_MARGIN_M = 10.0
 #: Samples per compiled call (the progress callback fires between chunks).
 _CHUNK = 100
 _STREAMS = ("release", "wind", "turbulence", "mass", "aero", "opening")
@@ -183,21 +200,35 @@ class Prediction:
     covariance_m2 : ndarray, shape (2, 2)
         Covariance of the impacts [m2].
     radius_m : float
-        Radius of the target circle about the mean [m].
+        Radius of the target circle about the mean [m]: the smallest radius holding the
+        requested probability of *all* drawn samples, samples that did not reach the ground
+        under canopy counting as outside (the largest miss when that is impossible).
     probability : float
-        Fraction of the samples inside that circle (the empirical quantile level) [-].
+        Fraction of all drawn samples inside that circle [-]: the requested probability,
+        or less when too many samples did not deploy.
     latitude_deg, longitude_deg : float
         Geodetic position of the mean impact [deg].
     frame : LocalFrame
         The NED frame (origin under the release point).
     n_failed : int
-        Samples without a valid impact (excluded).
+        Samples without a valid impact (outside the circle), of them ``n_not_deployed``.
     nominal : Impact or None
         The deterministic (adaptive) prediction with no perturbation.
     max_riser_force_n : ndarray, shape (n_ok,)
         Peak riser force per sample [N].
     line_stretch_speed_m_s : ndarray, shape (n_ok,)
         Air speed at line stretch per sample [m/s].
+    n_not_deployed : int
+        Samples whose payload reached the ground before line stretch.
+    n_not_inflated : int
+        Samples that landed under a canopy not yet fully inflated (counted as impacts).
+    requested_probability : float
+        The probability the circle was asked to hold [-] (``MonteCarloSettings``).
+    full_inflation_height_m : float or None
+        Nominal (unperturbed) height of the payload's lowest point at full inflation [m];
+        nan when the nominal descent lands first, None when not computed.
+    deployment_margin_m : float
+        The margin that height must keep (:data:`DEPLOYMENT_MARGIN_M`) [m].
     """
 
     impacts_ne_m: NDArray[np.float64]
@@ -213,6 +244,18 @@ class Prediction:
     nominal: Impact | None = None
     max_riser_force_n: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     line_stretch_speed_m_s: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    n_not_deployed: int = 0
+    n_not_inflated: int = 0
+    requested_probability: float = math.nan
+    full_inflation_height_m: float | None = None
+    deployment_margin_m: float = DEPLOYMENT_MARGIN_M
+
+    @property
+    def deploys(self) -> bool:
+        """False when the nominal descent does not reach full inflation
+        ``deployment_margin_m`` above ground (True when that was not computed)."""
+        h = self.full_inflation_height_m
+        return h is None or (not math.isnan(h) and h >= self.deployment_margin_m)
 
     @property
     def n_samples(self) -> int:
@@ -248,7 +291,8 @@ def _sample(inputs, release: Release, wind: WindProfile, unc: Uncertainty, n: in
     y0[:, 0:2] += unc.release_position_sigma_m * r.standard_normal((n, 2))
     y0[:, 2] += unc.release_height_sigma_m * r.standard_normal(n)
     y0[:, 3:6] += unc.release_velocity_sigma_m_s * r.standard_normal((n, 3))
-    y0[:, 2] = np.minimum(y0[:, 2], -0.5)            # keep every release above ground
+    # keep every sampled release at least 1 cm above the payload's own length
+    y0[:, 2] = np.minimum(y0[:, 2], -(inputs.par[P_LW] + 0.5 * inputs.par[P_HW] + 0.01))
     anchors = np.ascontiguousarray(y0[:, 0:6])
     pars = np.tile(inputs.par, (n, 1))
     m0 = inputs.par[P_MW]
@@ -278,6 +322,21 @@ def _sample(inputs, release: Release, wind: WindProfile, unc: Uncertainty, n: in
         for c in range(2):
             values[:, c, :] += unc.wind_error_sigma_m_s * _gauss_markov(
                 w, n, n_grid, step, unc.wind_error_correlation_m)
+    if release.drifts_with_wind:
+        # the platform drifts with the (sampled) air: its velocity carries the sample's
+        # wind error at its own release height (bias + altitude-correlated error; the
+        # platform's inertia filters turbulence, which is not added)
+        h = -y0[:, 2] / step
+        k = np.clip(np.floor(h).astype(int), 0, n_grid - 2)
+        frac_h = np.clip(h - k, 0.0, 1.0)
+        rows = np.arange(n)
+        for c in range(2):
+            y0[:, 3 + c] += ((1.0 - frac_h) * values[rows, c, k]
+                             + frac_h * values[rows, c, k + 1])
+        hs = -y0[:, 2]
+        base = wind.velocity(release.height_m)
+        y0[:, 3:5] += (wind.velocity(hs) - base[:, None]).T
+        anchors = np.ascontiguousarray(y0[:, 0:6])
     if unc.turbulence:
         field_ = dryden_field(wind, top, streams["turbulence"], n_samples=n, step_m=step,
                               w20_m_s=unc.turbulence_w20_m_s)
@@ -346,6 +405,7 @@ def monte_carlo(release: Release, wind: WindProfile, table: Any, system: Descent
     if model not in MODELS or model == "9dof_fixed_hinge":
         raise ParameterError(f"monte_carlo: 'model' must be one of: 3dof, 6dof, 9dof. "
                               f"Got {model!r} instead.")
+    system.check_release(release)
     unc = Uncertainty() if uncertainty is None else uncertainty
     s = MonteCarloSettings() if settings is None else settings
     inputs = build_inputs(system, table, wind=wind, atmosphere=atmosphere, model=model)
@@ -374,7 +434,10 @@ def monte_carlo(release: Release, wind: WindProfile, table: Any, system: Descent
                           progress=None if progress is None else
                           (lambda done, total: progress(min(done * _CHUNK, n), n)))
     out = np.concatenate(parts, axis=0)
-    ok = out[:, kn.OUT_STATUS] == kn.STATUS_OK
+    status = out[:, kn.OUT_STATUS]
+    ok = status == kn.STATUS_OK
+    n_not_deployed = int(np.count_nonzero(status == kn.STATUS_NO_CANOPY))
+    h_full = _nominal_full_inflation_height(inputs, release, shared, s)
     if int(ok.sum()) < 2:
         codes = {kn.STATUS_TIMEOUT: "no impact within t_max_s",
                  kn.STATUS_NO_CANOPY: "ground reached before line stretch",
@@ -386,17 +449,46 @@ def monte_carlo(release: Release, wind: WindProfile, table: Any, system: Descent
     pts = out[ok][:, kn.OUT_POS:kn.OUT_POS + 2]
     mean = pts.mean(axis=0)
     cov = np.cov(pts, rowvar=False)
-    radius = float(np.quantile(np.linalg.norm(pts - mean, axis=1), s.probability))
+    miss = np.linalg.norm(pts - mean, axis=1)
+    # samples without an impact under canopy count as outside the circle: the circle holds
+    # the requested probability of all n samples when the landed ones allow it
+    level = min(1.0, s.probability * n / int(ok.sum()))
+    radius = float(np.quantile(miss, level))
+    probability = (s.probability if level < 1.0
+                   else float(np.count_nonzero(miss <= radius)) / n)
     frame = LocalFrame(latitude_deg=release.latitude_deg, longitude_deg=release.longitude_deg)
     lat, lon = frame.to_geodetic(mean[0], mean[1])
     nominal_impact = (predict_impact(release, wind, table, system, atmosphere=atmosphere,
                                      model=model) if nominal else None)
     return Prediction(impacts_ne_m=pts, times_s=out[ok, kn.OUT_T], mean_ne_m=mean,
-                      covariance_m2=cov, radius_m=radius, probability=s.probability,
+                      covariance_m2=cov, radius_m=radius, probability=probability,
                       latitude_deg=float(lat), longitude_deg=float(lon), frame=frame,
                       n_failed=int(n - ok.sum()), nominal=nominal_impact,
                       max_riser_force_n=out[ok, kn.OUT_F_MAX],
-                      line_stretch_speed_m_s=out[ok, kn.OUT_V_LS])
+                      line_stretch_speed_m_s=out[ok, kn.OUT_V_LS],
+                      n_not_deployed=n_not_deployed,
+                      n_not_inflated=int(np.count_nonzero(
+                          ok & (out[:, kn.OUT_T] < out[:, kn.OUT_T_FULL]))),
+                      requested_probability=s.probability, full_inflation_height_m=h_full)
+
+
+def _nominal_full_inflation_height(inputs, release: Release, shared: tuple,
+                                   settings: MonteCarloSettings) -> float:
+    """Lowest-point height of the unperturbed descent at full inflation [m] (nan when it
+    lands first), by the same fixed-step kernel: run to the impact for the time of full
+    inflation, then again up to that time."""
+    y0 = initial_state(release)[None, :]
+    anchors = np.ascontiguousarray(y0[:, 0:6])
+    zero = np.ascontiguousarray(PerturbationField.zeros().values)
+    pars = inputs.par[None, :].copy()
+    pars[:, P_TURB_DH] = PerturbationField.zeros().step_m
+    base = shared[:-1]
+    out = _integrate_chunk((y0.copy(), pars, zero, anchors), base + (settings.t_max_s,))
+    t_full = out[0, kn.OUT_T_FULL]
+    if not (out[0, kn.OUT_STATUS] == kn.STATUS_OK and out[0, kn.OUT_T] >= t_full):
+        return math.nan
+    out = _integrate_chunk((y0.copy(), pars, zero, anchors), base + (float(t_full),))
+    return float(-out[0, kn.OUT_POS + 2] - (inputs.par[P_LW] + 0.5 * inputs.par[P_HW]))
 
 
 def nominal_batch_impact(release: Release, wind: WindProfile, table: Any,

@@ -36,6 +36,11 @@ __all__ = [
     "StaticLineTrigger",
 ]
 
+#: Highest release accepted [m above ground]: the model's ISA troposphere (one lapse rate)
+#: ends at 11 km.
+MAX_RELEASE_HEIGHT_M = 11_000.0
+#: Fastest release accepted [m/s]: the descent model is incompressible (Mach < ~0.7).
+MAX_RELEASE_SPEED_M_S = 250.0
 #: Potential-flow added mass of a thin hemispherical cup, axial / (rho R0^3) [-]
 #: (vortex-ring panel method, ../shared/reference/dynamics.md section 2.2).
 HEMISPHERE_AXIAL_COEFFICIENT = 4.49
@@ -93,6 +98,11 @@ class CanopyParams:
                 f"CanopyParams: 'line_length_m' ({self.line_length_m} m) must exceed the "
                 f"inflated radius ({self.inflated_radius_m} m) for the lines to meet at the "
                 "confluence point.")
+
+    @property
+    def length_below_hinge_m(self) -> float:
+        """Hinge to the payload's lowest point when hanging straight (riser + cylinder) [m]."""
+        return self.riser_length_m + self.height_m
 
     @property
     def cg_to_hinge_m(self) -> float:
@@ -158,6 +168,11 @@ class PayloadParams:
         if not isinstance(self.aero, bool):
             raise ParameterError(f"PayloadParams: 'aero' must be True or False. "
                                  f"Got {self.aero!r}.")
+
+    @property
+    def length_below_hinge_m(self) -> float:
+        """Hinge to the payload's lowest point when hanging straight (riser + cylinder) [m]."""
+        return self.riser_length_m + self.height_m
 
     @property
     def cg_to_hinge_m(self) -> float:
@@ -239,6 +254,27 @@ class DescentSystem:
         """Canopy + payload mass [kg]."""
         return self.canopy.mass_kg + self.payload.mass_kg
 
+    def check_release(self, release: Release) -> None:
+        """Refuse a release whose hinge is not above the payload's own length (the payload
+        would start on or in the ground).
+
+        Parameters
+        ----------
+        release : Release
+            The release to check.
+
+        Raises
+        ------
+        ParameterError
+            ``release.height_m`` <= ``payload.length_below_hinge_m``.
+        """
+        low = self.payload.length_below_hinge_m
+        if not release.height_m > low:
+            raise ParameterError(
+                f"Release: 'height_m' ({release.height_m:g} m, the hinge above ground) must "
+                f"exceed the payload's length below the hinge ({low:g} m = riser + "
+                "cylinder height): the payload would start on the ground.")
+
     @classmethod
     def from_case(cls, case) -> DescentSystem:
         """Build from a :class:`parafsi.config.CaseConfig` (its canopy, lines, payload and
@@ -278,6 +314,11 @@ class Release:
         Ground velocity at release, NED [m/s] (a tethered balloon: zero).
     heading_rad : float, default: 0.0
         Payload yaw at release [rad] (matters only with payload aerodynamics).
+    drifts_with_wind : bool, default: False
+        The platform drifts with the wind (a free balloon, or an aircraft whose ground
+        velocity is airspeed plus wind): the Monte Carlo adds each sample's wind error at
+        the release height to the release velocity, so a wind bias moves the whole
+        descent with the air (docs/dynamics.md, "Uncertainties").
     """
 
     latitude_deg: float
@@ -285,6 +326,7 @@ class Release:
     height_m: float
     velocity_ned_m_s: NDArray[np.float64] = field(default_factory=lambda: np.zeros(3))
     heading_rad: float = 0.0
+    drifts_with_wind: bool = False
 
     def __post_init__(self) -> None:
         check_interval("Release", "latitude_deg", self.latitude_deg, low=-90, high=90,
@@ -293,10 +335,22 @@ class Release:
                        unit="deg")
         check_positive("Release", "height_m", self.height_m, unit="m")
         check_finite("Release", "heading_rad", self.heading_rad, unit="rad")
+        if self.height_m > MAX_RELEASE_HEIGHT_M:
+            raise ParameterError(f"Release: 'height_m' must be <= {MAX_RELEASE_HEIGHT_M:g} m "
+                                 "above ground (the descent model's atmosphere and wind "
+                                 f"end there). Got {self.height_m!r} m instead.")
         v = np.asarray(self.velocity_ned_m_s, float)
         if v.shape != (3,) or not np.all(np.isfinite(v)):
             raise ParameterError("Release: 'velocity_ned_m_s' must be 3 finite numbers "
                                  f"(north, east, down) in m/s. Got {self.velocity_ned_m_s!r}.")
+        speed = float(np.linalg.norm(v))
+        if speed > MAX_RELEASE_SPEED_M_S:
+            raise ParameterError(f"Release: the release speed |velocity_ned_m_s| must be <= "
+                                 f"{MAX_RELEASE_SPEED_M_S:g} m/s (subsonic airdrop). Got "
+                                 f"{speed:.6g} m/s instead.")
+        if not isinstance(self.drifts_with_wind, bool):
+            raise ParameterError(f"Release: 'drifts_with_wind' must be True or False. "
+                                 f"Got {self.drifts_with_wind!r}.")
         v.setflags(write=False)
         object.__setattr__(self, "velocity_ned_m_s", v)
 
@@ -308,7 +362,7 @@ class Release:
         if wind is not None:
             v[:2] = wind.velocity(height_m)
         return cls(latitude_deg=latitude_deg, longitude_deg=longitude_deg,
-                   height_m=height_m, velocity_ned_m_s=v)
+                   height_m=height_m, velocity_ned_m_s=v, drifts_with_wind=wind is not None)
 
     @classmethod
     def aircraft(cls, latitude_deg: float, longitude_deg: float, height_m: float, *,
@@ -320,10 +374,12 @@ class Release:
         if wind is not None:
             v[:2] += wind.velocity(height_m)
         return cls(latitude_deg=latitude_deg, longitude_deg=longitude_deg,
-                   height_m=height_m, velocity_ned_m_s=v, heading_rad=heading_rad)
+                   height_m=height_m, velocity_ned_m_s=v, heading_rad=heading_rad,
+                   drifts_with_wind=wind is not None)
 
     def with_velocity(self, velocity_ned_m_s: ArrayLike) -> Release:
-        """A copy with another release velocity [m/s]."""
+        """A copy with another (measured) release velocity [m/s]; no longer tied to the
+        wind (``drifts_with_wind`` False)."""
         return Release(latitude_deg=self.latitude_deg, longitude_deg=self.longitude_deg,
                        height_m=self.height_m, velocity_ned_m_s=np.asarray(velocity_ned_m_s),
                        heading_rad=self.heading_rad)

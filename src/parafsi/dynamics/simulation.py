@@ -512,6 +512,7 @@ class DescentSimulation:
 
     def run(self, release: Release) -> DescentResult:
         """Simulate from release to the impact of the payload's lowest point."""
+        self.system.check_release(release)
         inp, s = self.inputs, self.settings
         par = inp.par.copy()
         y0 = initial_state(release)
