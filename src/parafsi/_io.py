@@ -13,10 +13,44 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any
 
-from ._exceptions import WriteError
+from ._exceptions import ReadError, WriteError
 
 __all__ = ["atomic_open", "atomic_path", "atomic_write_bytes", "atomic_write_json",
-           "atomic_write_text"]
+           "atomic_write_text", "read_utf8"]
+
+
+def read_utf8(path: str | os.PathLike, what: str, *, error: type[Exception] = ReadError,
+              allow_empty: bool = True) -> str:
+    """The text of a UTF-8 file (a BOM is dropped), or ``error`` with the file, the rule and
+    the first bad byte.
+
+    Parameters
+    ----------
+    path : path
+        The file.
+    what : str
+        What the file is, for the message (``"case file"``, ``"wind profile"``).
+    error : type, default: ReadError
+        Exception class raised (a :class:`~parafsi.ParafsiError` subclass).
+    allow_empty : bool, default: True
+        False: a file with nothing but white space is an error too.
+    """
+    p = Path(path)
+    try:
+        data = p.read_bytes()
+    except OSError as err:
+        raise error(f"Cannot read {what} {str(p)!r}: {err.strerror or err}.") from err
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        line = data[:err.start].count(b"\n") + 1
+        raise error(f"{what} {str(p)!r} is not UTF-8 text: byte 0x{data[err.start]:02x} at "
+                    f"offset {err.start} (line {line}) cannot be decoded; save the file as "
+                    "UTF-8.") from err
+    if not allow_empty and not text.strip():
+        raise error(f"{what} {str(p)!r} is empty ({len(data)} bytes); expected its "
+                    "contents.")
+    return text
 
 
 def _ordinary_mode() -> int:

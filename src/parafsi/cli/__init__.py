@@ -39,6 +39,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+#: Output-folder options of the commands (``-o ''`` is refused for all of them).
+_OUTPUT_OPTIONS = ("out", "output")
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="parafsi",
@@ -79,7 +83,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run ``parafsi`` with ``argv`` (default: ``sys.argv[1:]``); return the exit code.
 
     A :class:`~parafsi.ParafsiError` becomes one line ``error: <message>`` on stderr and exit
-    code 2; any other exception keeps its traceback.
+    code 2 (so do a ``MemoryError``, an undecodable input file and an empty ``-o``); Ctrl-C
+    becomes one ``error:`` line and exit code 130; any other exception keeps its traceback.
 
     Parameters
     ----------
@@ -95,6 +100,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     parser = _build_parser()
     args = parser.parse_args(argv)
+    for name in _OUTPUT_OPTIONS:
+        value = getattr(args, name, None)
+        if value is not None and not str(value).strip():
+            print(f"error: -o/--{name.replace('_', '-')} must name a folder; got an empty "
+                  "string.", file=sys.stderr)
+            return 2
     handler = _configure_logging(args.verbose, args.quiet)
     try:
         with warnings.catch_warnings():  # restores showwarning and the filters on exit
@@ -102,6 +113,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             return int(args._run(args) or 0)
     except ParafsiError as err:
         print(f"error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"error: parafsi {args.command} interrupted (Ctrl-C); files already written "
+              "are complete, the one being written was discarded.", file=sys.stderr)
+        return 130
+    except MemoryError:
+        print(f"error: parafsi {args.command} ran out of memory; reduce the problem size "
+              "(mesh element size, samples, grid steps).", file=sys.stderr)
+        return 2
+    except UnicodeDecodeError as err:
+        print(f"error: an input file is not UTF-8 text ({err.reason} at byte offset "
+              f"{err.start}); save it as UTF-8.", file=sys.stderr)
         return 2
     finally:
         logger = logging.getLogger("parafsi")

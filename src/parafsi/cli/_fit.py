@@ -6,13 +6,18 @@ import argparse
 import math
 from pathlib import Path
 
+from .._exceptions import ParameterError
 from ._progress import progress_bar
+
+
+#: Most angle-of-attack rows an AeroTable may get (--alpha-step-deg is refused beyond).
+MAX_ALPHA_ROWS = 100_000
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("summary_dir", type=Path, metavar="SUMMARY_DIR",
                         help="output of 'parafsi post' (summary.csv + <case_id>/history.csv)")
-    parser.add_argument("-o", "--output", type=Path, required=True, metavar="TABLE_DIR",
+    parser.add_argument("-o", "--output", required=True, metavar="TABLE_DIR",
                         help="folder for the AeroTable, the fit report and the plots")
     parser.add_argument("--alpha-step-deg", type=float, default=1.0,
                         help="angle-of-attack grid step of the table [deg] (default 1)")
@@ -39,6 +44,14 @@ def run(args: argparse.Namespace) -> int:
     from ..surrogate.fit import FitSettings, fit_summary_dir
     from ..surrogate.report import source_label, write_fit
 
+    if args.alpha_step_deg > 0 and math.isfinite(args.alpha_step_deg):
+        rows = (90.0 + max(args.alpha_margin_deg, 0.0)) / args.alpha_step_deg
+        if rows > MAX_ALPHA_ROWS:
+            raise ParameterError(
+                f"--alpha-step-deg {args.alpha_step_deg:g}: the table would have about "
+                f"{rows:.3g} angle-of-attack rows (up to 90 deg + the margin), more than the "
+                f"limit {MAX_ALPHA_ROWS}; use a step >= "
+                f"{(90.0 + max(args.alpha_margin_deg, 0.0)) / MAX_ALPHA_ROWS:.2g} deg.")
     settings = FitSettings(alpha_step_rad=math.radians(args.alpha_step_deg),
                            alpha_margin_rad=math.radians(args.alpha_margin_deg),
                            dynamic_pressure=args.dynamic_pressure,

@@ -52,6 +52,17 @@ def _speed(text: str) -> float:
     return v
 
 
+def _port(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(f"expected a TCP port number, got {text!r}") from err
+    if not 0 <= v <= 65535:
+        raise argparse.ArgumentTypeError(f"a TCP port is in [0, 65535] (0: any free one), "
+                                         f"got {v}")
+    return v
+
+
 def add_args(parser: argparse.ArgumentParser) -> None:
     """Options of ``parafsi watch``."""
     io_ = parser.add_argument_group("inputs")
@@ -89,7 +100,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                      help="stop after S seconds (station time)")
     out.add_argument("--no-png", action="store_true",
                      help="do not draw live.png (index.html and latest.json are kept)")
-    out.add_argument("--http-port", type=int, default=None, metavar="PORT",
+    out.add_argument("--http-port", type=_port, default=None, metavar="PORT",
                      help="also serve the output folder on http://127.0.0.1:PORT/")
     pred = parser.add_argument_group("prediction")
     pred.add_argument("--predictor", choices=sorted(PREDICTORS), default="montecarlo",

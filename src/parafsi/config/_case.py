@@ -44,6 +44,12 @@ _KIND_TAGS = {"infinite_mass": "im", "finite_mass": "fm"}
 _ID_TAGS = {"flow.speed_m_s": "v", "flow.angle_of_attack_rad": "a", "payload.mass_kg": "m"}
 
 
+#: Most canopy shell elements a case may ask for (estimate: flat area / element area).
+MAX_CANOPY_ELEMENTS = 5_000_000
+#: Most ALE air cells in the uniform core a case may ask for (estimate: core volume /
+#: cell volume).
+MAX_AIR_CELLS = 50_000_000
+
 @dataclass(frozen=True, kw_only=True, slots=True)
 class CaseConfig:
     """One resolved case, every value in SI.
@@ -103,6 +109,32 @@ class CaseConfig:
 
     def __post_init__(self) -> None:
         self.geometry  # noqa: B018  (cross-section validation: the geometry must be valid)
+        r = self.run
+        for name in ("d3plot_interval_s", "history_interval_s"):
+            if getattr(r, name) > r.end_time_s:
+                raise ParameterError(
+                    f"RunSection: {name!r} ({getattr(r, name):g} s) must not exceed "
+                    f"'end_time_s' ({r.end_time_s:g} s): no output would be written.")
+        for what, count, limit, hint in self.size_estimates():
+            if count > limit:
+                raise ParameterError(
+                    f"{what}: about {count:.3g} would be generated, more than the limit "
+                    f"{limit:.0e} (docs/meshing.md, \"Size limits\"); {hint}.")
+
+    def size_estimates(self) -> list[tuple[str, float, float, str]]:
+        """``(what, estimated count, limit, what to change)`` for the mesh sizes, computed
+        from the keys before anything is allocated (lower bounds: the canopy's flat area
+        over the element area, the uniform air core's volume over the cell volume)."""
+        g, m, a = self.geometry, self.mesh, self.air_box
+        d0 = g.nominal_diameter_m
+        canopy = g.nominal_area_m2 / m.canopy_element_size_m ** 2
+        core = ((2.0 * a.core_radius_d0 * d0) ** 2
+                * (a.core_upstream_d0 + a.core_downstream_d0 + 0.5) * d0
+                / a.core_cell_size_m ** 3)
+        return [("mesh.canopy_element_size_m", canopy, MAX_CANOPY_ELEMENTS,
+                 f"canopy elements at {m.canopy_element_size_m:g} m; raise the element size"),
+                ("air_box.core_cell_size_m", core, MAX_AIR_CELLS,
+                 f"air cells in the core at {a.core_cell_size_m:g} m; raise the cell size")]
 
     @property
     def geometry(self) -> DgbGeometry:
@@ -236,11 +268,10 @@ def _build(data: Mapping[str, Any], *, source: str) -> CaseConfig:
 
 
 def _read_toml(path: str | os.PathLike) -> dict[str, Any]:
+    from .._io import read_utf8
+
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as err:
-        raise ConfigError(f"Cannot read case file {str(p)!r}: {err.strerror}.") from err
+    text = read_utf8(p, "case file", error=ConfigError, allow_empty=False)
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:

@@ -89,10 +89,11 @@ def read_case_json(path: str | os.PathLike) -> tuple[CaseConfig, dict[str, Any]]
     p = Path(path)
     if p.is_dir():
         p = p / CASE_JSON
+    from .._io import read_utf8
+
+    text = read_utf8(p, "case description", allow_empty=False)
     try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
-    except OSError as err:
-        raise ReadError(f"Cannot read {str(p)!r}: {err.strerror or err}.") from err
+        doc = json.loads(text)
     except json.JSONDecodeError as err:
         raise ReadError(f"{p} line {err.lineno}: not valid JSON ({err.msg}).") from err
     if not isinstance(doc, dict) or doc.get("format") != _FORMAT:

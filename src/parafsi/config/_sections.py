@@ -211,15 +211,19 @@ class FlowSection(Section):
     """Free stream / deployment conditions."""
 
     table: ClassVar[str] = "flow"
-    speed_m_s: float = param(28.6, unit="m/s", rule="positive",
+    speed_m_s: float = param(28.6, unit="m/s", low=0.1, high=250.0,
                              doc="Inflow speed (infinite mass) or speed at line stretch "
-                                 "(finite mass); 28.6 m/s gives the seed's 1600 N at Cd0 0.55.")
+                                 "(finite mass); 28.6 m/s gives the seed's 1600 N at Cd0 0.55. "
+                                 "Limits: subsonic (Mach < ~0.7, the models are "
+                                 "incompressible).")
     angle_of_attack_rad: float = param(0.0, unit="rad", low=-1.5707963267948966,
                                        high=1.5707963267948966,
                                        doc="Inflow inclination in the deck X-Z plane "
                                            "(TOML: angle_of_attack_deg).")
-    density_kg_m3: float = param(ISA_SEA_LEVEL_DENSITY_KG_M3, unit="kg/m3", rule="positive",
-                                 doc="Air density (ISA).")
+    density_kg_m3: float = param(ISA_SEA_LEVEL_DENSITY_KG_M3, unit="kg/m3", low=1.0e-3,
+                                 high=2.0,
+                                 doc="Air density (ISA); limits: 40 km altitude to a cold "
+                                     "sea-level day with margin.")
     pressure_pa: float = param(ISA_SEA_LEVEL_PRESSURE_PA, unit="Pa", rule="positive",
                                doc="Ambient pressure.")
     temperature_k: float = param(ISA_SEA_LEVEL_TEMPERATURE_K, unit="K", rule="positive",

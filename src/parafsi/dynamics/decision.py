@@ -30,6 +30,7 @@ __all__ = [
     "PolygonArea",
     "RELEASE_DECISION_CODES",
     "ReleaseDecision",
+    "check_lonlat",
     "circle_intersection_area",
     "decide_release",
     "first_area_feature",
@@ -40,6 +41,9 @@ __all__ = [
 
 #: Every ``ReleaseDecision.code``.
 RELEASE_DECISION_CODES = ("go", "overlap_low", "area_too_small", "below_deployment_height")
+#: Farthest landing-area position from the release frame's origin [m]: beyond it a file
+#: is taken for a wrong one (or a swapped [lat, lon]) rather than an airdrop target.
+MAX_AREA_DISTANCE_M = 200_000.0
 #: Segments per quarter circle of the shapely buffer (area error 0.01 %).
 QUAD_SEGMENTS = 64
 
@@ -291,16 +295,67 @@ def decide_release(prediction, area: CircleArea | PolygonArea, *,
                            n_not_deployed=n_nd)
 
 
+def check_lonlat(positions: ArrayLike, where: str) -> NDArray[np.float64]:
+    """GeoJSON [lon, lat] positions as an (n, 2) array, after the range checks.
+
+    Parameters
+    ----------
+    positions : array_like, shape (n, >=2)
+        [lon, lat(, alt)] positions [deg].
+    where : str
+        The file, for the message.
+
+    Raises
+    ------
+    ReadError
+        A position is not finite (NaN), or outside longitude [-180, 180] / latitude
+        [-90, 90] deg (the message says when it looks like a swapped [lat, lon]).
+    """
+    arr = np.asarray(positions, float).reshape(-1, np.shape(positions)[-1])[:, :2]
+    lon, lat = arr[:, 0], arr[:, 1]
+    if not np.all(np.isfinite(arr)):
+        raise ReadError(f"{where}: a landing-area position is not a finite number "
+                        f"(e.g. NaN): {arr[~np.all(np.isfinite(arr), axis=1)][0].tolist()}.")
+    bad = (np.abs(lat) > 90.0) | (np.abs(lon) > 180.0)
+    if np.any(bad):
+        first = arr[bad][0, :2].tolist()
+        hint = (" It looks like [lat, lon]: GeoJSON positions are [lon, lat] (RFC 7946)."
+                if abs(first[0]) <= 90.0 and abs(first[1]) <= 180.0 else "")
+        raise ReadError(f"{where}: position {first} is outside longitude [-180, 180] deg, "
+                        f"latitude [-90, 90] deg.{hint}")
+    return arr
+
+
+def _check_positions(arr: NDArray, frame: LocalFrame, where: str) -> NDArray:
+    """The (north, east) [m] of GeoJSON [lon, lat] positions, after the range checks."""
+    lon, lat = check_lonlat(arr, where).T
+    ned = frame.to_ned(lat, lon)
+    dist = np.hypot(ned[:, 0], ned[:, 1])
+    if np.max(dist) > MAX_AREA_DISTANCE_M:
+        raise ReadError(f"{where}: the landing area lies {np.max(dist) / 1000:.0f} km from the "
+                        f"release (more than {MAX_AREA_DISTANCE_M / 1000:.0f} km); check the "
+                        "file and its [lon, lat] order (RFC 7946).")
+    return ned
+
+
 def _polygon_rings(coords: Any, frame: LocalFrame, where: str) -> list[NDArray]:
     rings = []
     for ring in coords:
-        arr = np.asarray(ring, float)
+        try:
+            arr = np.asarray(ring, float)
+        except (TypeError, ValueError) as err:
+            raise ReadError(f"{where}: a polygon ring must hold [lon, lat] number pairs: "
+                            f"{err}.") from err
         if arr.ndim != 2 or arr.shape[1] < 2 or arr.shape[0] < 4:
             raise ReadError(f"{where}: a polygon ring needs >= 4 [lon, lat] positions "
                             "(closed).")
-        ned = frame.to_ned(arr[:, 1], arr[:, 0])
+        ned = _check_positions(arr, frame, where)
         rings.append(np.stack([ned[:, 1], ned[:, 0]], axis=1))
     return rings
+
+
+def _no_constant(name: str):
+    raise json.JSONDecodeError(f"{name} is not a number in JSON (RFC 8259)", name, 0)
 
 
 def load_geojson(path: str | os.PathLike) -> dict:
@@ -317,10 +372,11 @@ def load_geojson(path: str | os.PathLike) -> dict:
         The file is unreadable, not JSON, or not a JSON object.
     """
     p = Path(path)
+    from .._io import read_utf8
+
     try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
-    except OSError as err:
-        raise ReadError(f"Cannot read landing area {str(p)!r}: {err.strerror or err}.") from err
+        doc = json.loads(read_utf8(p, "landing area", allow_empty=False),
+                         parse_constant=_no_constant)
     except json.JSONDecodeError as err:
         raise ReadError(f"Landing area {str(p)!r} is not valid JSON: {err}.") from err
     if not isinstance(doc, dict):
@@ -394,8 +450,8 @@ def read_landing_area(path: str | os.PathLike, frame: LocalFrame
                 rings = _polygon_rings(poly, frame, str(p))
                 polys.append(Polygon(rings[0], rings[1:]))
             return PolygonArea(geometry=MultiPolygon(polys))
-        lon, lat = coords[:2]
-        return CircleArea.from_geodetic(float(lat), float(lon), float(props["radius_m"]),
-                                        frame)
+        lon, lat = (float(v) for v in coords[:2])
+        _check_positions(np.array([[lon, lat]]), frame, str(p))
+        return CircleArea.from_geodetic(lat, lon, float(props["radius_m"]), frame)
     except (KeyError, TypeError, ValueError, ParameterError) as err:
         raise ReadError(f"{p}: invalid {kind} landing area: {err}") from err

@@ -56,6 +56,10 @@ PERTURBATION_STEP_M = 1.0
 #: the payload's lowest point at least this high above ground, else the release is NO-GO
 #: ``below_deployment_height`` (docs/dynamics.md, "Deployment height").
 DEPLOYMENT_MARGIN_M = 10.0
+#: Most Monte Carlo samples of one prediction.
+MAX_SAMPLES = 1_000_000
+#: Memory the drawn samples may take (wind-perturbation fields, parameters, states) [B].
+MAX_SAMPLE_BYTES = 2.0e9
 #: Samples per compiled call (the progress callback fires between chunks).
 _CHUNK = 100
 _STREAMS = ("release", "wind", "turbulence", "mass", "aero", "opening")
@@ -149,6 +153,8 @@ class MonteCarloSettings:
     Parameters
     ----------
     n_samples : int, default: 1000
+        Samples drawn, in [2, :data:`MAX_SAMPLES`]; the memory they need is estimated
+        first and refused above :data:`MAX_SAMPLE_BYTES`.
     seed : int, default: 20240501
     probability : float, default: 0.95
         Probability content of the target circle (empirical quantile of the radial miss
@@ -169,6 +175,10 @@ class MonteCarloSettings:
 
     def __post_init__(self) -> None:
         check_integer("MonteCarloSettings", "n_samples", self.n_samples, minimum=2)
+        if self.n_samples > MAX_SAMPLES:
+            raise ParameterError(f"MonteCarloSettings: 'n_samples' must be <= {MAX_SAMPLES} "
+                                 f"(a 95 % circle converges to 1 % well before). Got "
+                                 f"{self.n_samples} instead.")
         check_integer("MonteCarloSettings", "seed", self.seed, minimum=0)
         check_interval("MonteCarloSettings", "probability", self.probability, low=0.0,
                        high=1.0, closed=(False, False))
@@ -410,6 +420,16 @@ def monte_carlo(release: Release, wind: WindProfile, table: Any, system: Descent
     s = MonteCarloSettings() if settings is None else settings
     inputs = build_inputs(system, table, wind=wind, atmosphere=atmosphere, model=model)
     n = s.n_samples
+    n_grid = math.ceil((release.height_m + 5.0 * unc.release_height_sigma_m + 10.0)
+                       / PERTURBATION_STEP_M) + 1
+    need = 8.0 * n * (3 * n_grid * (2 if unc.turbulence else 1) + 2 * inputs.par.size
+                      + 3 * kn.N_STATE + kn.N_OUT)
+    if need > MAX_SAMPLE_BYTES:
+        raise ParameterError(
+            f"monte_carlo: {n} samples of a {release.height_m:g} m release need about "
+            f"{need / 1e9:.3g} GB for their wind fields and states, more than the limit "
+            f"{MAX_SAMPLE_BYTES / 1e9:g} GB; use at most "
+            f"{int(n * MAX_SAMPLE_BYTES / need)} samples.")
     y0, pars, anchors, _, values = _sample(inputs, release, wind, unc, n, s.seed)
     trig = system.trigger
     if isinstance(trig, DelayTrigger):

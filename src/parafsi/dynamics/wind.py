@@ -52,6 +52,10 @@ DRYDEN_LOW_MAX_M = 1000.0 * FOOT_M
 WIND_COLUMNS = ("altitude_agl_m", "speed_m_s", "direction_deg")
 
 
+#: Fastest wind accepted in a profile [m/s]: the strongest surface-layer gust on record
+#: (113 m/s, Barrow Island 1996) rounded down; a sentinel such as 999 is refused.
+MAX_WIND_SPEED_M_S = 100.0
+
 @dataclass(frozen=True, kw_only=True, slots=True)
 class WindProfile:
     """Horizontal wind versus altitude above ground, as north/east components.
@@ -92,6 +96,12 @@ class WindProfile:
             raise ParameterError(
                 "WindProfile: 'altitude_m' must be >= 0 m and strictly increasing. "
                 f"Got {h.tolist()} m.")
+        speed = np.hypot(n, e)
+        if np.max(speed) > MAX_WIND_SPEED_M_S:
+            k = int(np.argmax(speed))
+            raise ParameterError(
+                f"WindProfile: wind speed must be <= {MAX_WIND_SPEED_M_S:g} m/s (beyond any "
+                f"measured wind near the ground). Got {speed[k]:.6g} m/s at {h[k]:g} m.")
         check_positive("WindProfile", "roughness_length_m", self.roughness_length_m, unit="m")
         for name, arr in (("altitude_m", h), ("north_m_s", n), ("east_m_s", e)):
             arr.setflags(write=False)
@@ -160,10 +170,9 @@ def read_wind_csv(path: str | os.PathLike, *, roughness_length_m: float = 0.03) 
         profile (e.g. a repeated altitude or a negative speed).
     """
     p = Path(path)
-    try:
-        lines = p.read_text(encoding="utf-8").splitlines()
-    except OSError as err:
-        raise ReadError(f"Cannot read wind profile {str(p)!r}: {err.strerror or err}.") from err
+    from .._io import read_utf8
+
+    lines = read_utf8(p, "wind profile").splitlines()
     rows = [(i + 1, ln) for i, ln in enumerate(lines) if ln.strip() and
             not ln.lstrip().startswith("#")]
     if not rows:

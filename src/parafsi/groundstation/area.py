@@ -234,7 +234,7 @@ def read_area_geojson(path: str | os.PathLike, *, ground_altitude_m: float | Non
     PolygonArea or CircleArea
         With its frame's origin at the centroid (centre) of the area.
     """
-    from ..dynamics.decision import first_area_feature, load_geojson
+    from ..dynamics.decision import check_lonlat, first_area_feature, load_geojson
 
     source = str(path)
     kind, coords, props = first_area_feature(load_geojson(path), source)
@@ -251,13 +251,15 @@ def read_area_geojson(path: str | os.PathLike, *, ground_altitude_m: float | Non
     try:
         if kind == "Point":
             lon, lat = (float(v) for v in coords[:2])
+            check_lonlat([[lon, lat]], source)
             radius = check_positive("read_area_geojson", "radius_m", props["radius_m"],
                                     unit="m")
             frame = LocalFrame(lat0_rad=math.radians(lat), lon0_rad=math.radians(lon),
                                ground_altitude_m=ground)
             return CircleArea(frame=frame, radius_m=radius, name=name)
         polys_deg = [coords] if kind == "Polygon" else list(coords)
-        pts = np.array([pt[:2] for poly in polys_deg for ring in poly for pt in ring], float)
+        pts = check_lonlat([pt[:2] for poly in polys_deg for ring in poly for pt in ring],
+                           source)
     except (TypeError, ValueError, IndexError, ParameterError) as err:
         raise ReadError(f"Landing area {source!r}: invalid {kind} ({err}).") from err
     if pts.ndim != 2 or pts.shape[0] < 4:

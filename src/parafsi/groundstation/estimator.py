@@ -19,12 +19,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_integer, check_nonnegative, check_positive
+from .._validation import check_integer, check_interval, check_nonnegative, check_positive
 from .fixes import GpsFix
 from .geodesy import LocalFrame
 from .predictor import ReleaseState
 
 __all__ = ["EstimatorSettings", "FixVerdict", "ReleaseStateEstimator"]
+
+
+#: Longest GPS or release latency accepted [s].
+MAX_LATENCY_S = 10.0
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -53,7 +57,7 @@ class EstimatorSettings:
         for the receiver and radio used.
     release_latency_s : float, default: 0.5
         Delay between a GO and the physical separation (operator + release mechanism) [s]
-        (reference/dynamics.md §5.4 uses 0.5 s).
+        (reference/dynamics.md §5.4 uses 0.5 s); both latencies in [0, ``MAX_LATENCY_S``].
     """
 
     velocity_window_s: float = 4.0
@@ -72,9 +76,12 @@ class EstimatorSettings:
         check_positive("EstimatorSettings", "max_speed_m_s", self.max_speed_m_s, unit="m/s")
         check_integer("EstimatorSettings", "outlier_reset_count", self.outlier_reset_count,
                       minimum=1)
-        check_nonnegative("EstimatorSettings", "gps_latency_s", self.gps_latency_s, unit="s")
-        check_nonnegative("EstimatorSettings", "release_latency_s", self.release_latency_s,
-                          unit="s")
+        # latencies beyond MAX_LATENCY_S extrapolate a balloon's drift far past what the
+        # velocity fit supports: a typo (ms for s), not a release mechanism
+        check_interval("EstimatorSettings", "gps_latency_s", self.gps_latency_s, low=0.0,
+                       high=MAX_LATENCY_S, unit="s")
+        check_interval("EstimatorSettings", "release_latency_s", self.release_latency_s,
+                       low=0.0, high=MAX_LATENCY_S, unit="s")
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)

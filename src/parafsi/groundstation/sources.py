@@ -449,10 +449,15 @@ class SerialSource(LiveSource):
 
 def _udp(spec: str, channel: str, baud: int) -> UdpSource:
     u = urlsplit(spec)
-    if u.hostname is None or u.port is None:
+    try:
+        port = u.port
+    except ValueError as err:           # urllib: "Port out of range 0-65535" or not a number
+        raise ParameterError(f"UDP source {spec!r}: the port must be an integer in "
+                             f"[0, 65535] ({err}).") from err
+    if u.hostname is None or port is None:
         raise ParameterError(f"UDP source {spec!r} must be udp://HOST:PORT, e.g. "
                              "udp://127.0.0.1:10110.")
-    return UdpSource(u.hostname, u.port, channel)
+    return UdpSource(u.hostname, port, channel)
 
 
 def _serial(spec: str, channel: str, baud: int) -> SerialSource:

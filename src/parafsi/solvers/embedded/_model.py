@@ -176,6 +176,19 @@ def rhs(t: float, y: NDArray[np.float64], k: _Coefficients) -> list[float]:
     return [d["ds"], y[XD], d["xdd"], y[CD], d["cdd"], d["wxd"], d["wzd"]]
 
 
+#: Most integration steps one embedded run may need at its largest step (end time /
+#: max step); beyond it the case is refused before solving.
+MAX_STEPS = 2_000_000
+#: Most right-hand-side evaluations of one embedded run (a stiff case stops with an error).
+MAX_RHS_EVALUATIONS = 2_000_000
+
+
+class _EvaluationLimit(Exception):
+    def __init__(self, t_s: float) -> None:
+        super().__init__(t_s)
+        self.t_s = float(t_s)
+
+
 class InflationModelError(SimulationError):
     """The integration failed; ``history`` holds the part computed before (or None)."""
 
@@ -315,9 +328,31 @@ def simulate(params: InflationParameters, *, end_time_s: float, interval_s: floa
     y0[C] = k.a0
     y0[WX] = -params.speed_m_s * math.sin(a)
     y0[WZ] = -params.speed_m_s * math.cos(a)
-    sol = solve_ivp(rhs, (0.0, float(t_out[-1])), y0, method=s.method, t_eval=t_out,
-                    args=(k,), rtol=s.rtol, atol=s.atol,
-                    max_step=s.max_step_fraction * params.fill_time_s)
+    max_step = s.max_step_fraction * params.fill_time_s
+    n_steps = float(t_out[-1]) / max_step
+    if n_steps > MAX_STEPS:
+        raise ParameterError(
+            f"simulate: {end_time_s:g} s of simulated time at the largest step "
+            f"{max_step:.3g} s (max_step_fraction x the fill time {params.fill_time_s:.3g} s) "
+            f"needs at least {n_steps:.3g} steps, more than the limit {MAX_STEPS:.0e}: "
+            "check flow.speed_m_s and canopy.nominal_diameter_m, or shorten "
+            "run.end_time_s.")
+    evaluations = [0]
+
+    def fun(t, y, k):
+        evaluations[0] += 1
+        if evaluations[0] > MAX_RHS_EVALUATIONS:
+            raise _EvaluationLimit(t)
+        return rhs(t, y, k)
+
+    try:
+        sol = solve_ivp(fun, (0.0, float(t_out[-1])), y0, method=s.method, t_eval=t_out,
+                        args=(k,), rtol=s.rtol, atol=s.atol, max_step=max_step)
+    except _EvaluationLimit as stop:
+        raise InflationModelError(
+            f"Embedded inflation model stopped at t={stop.t_s:.6g} s of {end_time_s:g} s: "
+            f"more than {MAX_RHS_EVALUATIONS:.0e} right-hand-side evaluations (a stiff or "
+            "runaway case; check the case's speeds, masses and diameters).") from None
     if not sol.success or not np.all(np.isfinite(sol.y)):
         partial = (_history(sol.t, sol.y, params, k, sol.message) if sol.t.size else None)
         reached = float(sol.t[-1]) if sol.t.size else 0.0
