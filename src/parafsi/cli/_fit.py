@@ -9,7 +9,6 @@ from pathlib import Path
 from .._exceptions import ParameterError
 from ._progress import progress_bar
 
-
 #: Most angle-of-attack rows an AeroTable may get (--alpha-step-deg is refused beyond).
 MAX_ALPHA_ROWS = 100_000
 

@@ -26,9 +26,9 @@ from .._validation import check_interval, check_nonnegative, check_positive
 from .geodesy import LocalFrame
 
 __all__ = [
+    "RELEASE_DECISION_CODES",
     "CircleArea",
     "PolygonArea",
-    "RELEASE_DECISION_CODES",
     "ReleaseDecision",
     "check_lonlat",
     "circle_intersection_area",

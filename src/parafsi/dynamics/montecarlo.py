@@ -503,11 +503,11 @@ def _nominal_full_inflation_height(inputs, release: Release, shared: tuple,
     pars = inputs.par[None, :].copy()
     pars[:, P_TURB_DH] = PerturbationField.zeros().step_m
     base = shared[:-1]
-    out = _integrate_chunk((y0.copy(), pars, zero, anchors), base + (settings.t_max_s,))
+    out = _integrate_chunk((y0.copy(), pars, zero, anchors), (*base, settings.t_max_s))
     t_full = out[0, kn.OUT_T_FULL]
     if not (out[0, kn.OUT_STATUS] == kn.STATUS_OK and out[0, kn.OUT_T] >= t_full):
         return math.nan
-    out = _integrate_chunk((y0.copy(), pars, zero, anchors), base + (float(t_full),))
+    out = _integrate_chunk((y0.copy(), pars, zero, anchors), (*base, float(t_full)))
     return float(-out[0, kn.OUT_POS + 2] - (inputs.par[P_LW] + 0.5 * inputs.par[P_HW]))
 
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_integer, check_interval, check_nonnegative, check_positive
+from .._validation import check_integer, check_interval, check_positive
 from .fixes import GpsFix
 from .geodesy import LocalFrame
 from .predictor import ReleaseState
