@@ -74,7 +74,7 @@ def test_overrides_and_sweeps_from_the_command_line(tmp_path):
 
 
 @pytest.mark.parametrize(("args", "message"), [
-    (["--set", "flow.speed_m_s=-3"], "'speed_m_s' must be a finite number > 0"),
+    (["--set", "flow.speed_m_s=-3"], "'speed_m_s' must lie in [0.1, 250.0] m/s"),
     (["--set", "solver.coupling_type=7"], "'coupling_type' must be one of: 4, 5, 6"),
     (["--set", "hpc.time_limit=soon"], "'time_limit' must be a Slurm time"),
     (["--set", "case.name=a/b"], "cannot name a directory"),

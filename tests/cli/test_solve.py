@@ -81,8 +81,10 @@ def test_slurm_with_a_fake_sbatch(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("PATH", f"{bin_dir}:/usr/bin:/bin")
     monkeypatch.delenv("PARAFSI_SOLVER_CMD", raising=False)
     sweep = tmp_path / "sweep"
-    sweep_dir(sweep, 2)
+    cases = sweep_dir(sweep, 2)
     (sweep / "submit.sbatch").write_text("#!/bin/bash\n")
+    (sweep / "manifest.csv").write_text(       # a complete sweep: manifest written last
+        "case_id,directory\n" + "".join(f"{c.name},{c.name}\n" for c in cases))
     assert main(["solve", str(sweep), "--slurm", "--backend", "embedded"]) == 0
     out = capsys.readouterr().out
     assert "(2 case(s), tasks run embedded) as Slurm job 9001" in out

@@ -92,7 +92,7 @@ mass_kg = [100]
 
 def test_sweep_with_a_bad_value_is_refused_before_anything_runs(tmp_path):
     p = write(tmp_path, "[sweep.flow]\nspeed_m_s = [20, -1]\n")
-    with pytest.raises(ConfigError, match=r"'speed_m_s' must be a finite number > 0 m/s"):
+    with pytest.raises(ConfigError, match=r"'speed_m_s' must lie in \[0.1, 250.0\] m/s"):
         load_sweep(p)
 
 

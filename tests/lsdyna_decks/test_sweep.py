@@ -85,7 +85,7 @@ def test_manifest_matches_the_sweep(sweep_dir):
     sweep, result, out, _ = sweep_dir
     with open(out / "manifest.csv", newline="") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == ["case_id", "directory", "kind", "flow.speed_m_s"]
+    assert rows[0] == ["case_id", "directory", "kind", "flow.speed_m_s", "deck_sha256"]
     cases = sweep.cases()
     assert len(rows) - 1 == len(cases) == 4
     for row, cfg in zip(rows[1:], cases, strict=True):

@@ -35,8 +35,12 @@ def test_find_cases_in_deck_and_sweep_directories(tmp_path):
     assert find_cases(single) == [single]
     cases = sweep_dir(tmp_path / "sweep", 3)
     (tmp_path / "sweep" / "logs").mkdir()            # other folders are not cases
-    (tmp_path / "sweep" / "manifest.csv").write_text("case_id,dir\n")
-    assert find_cases(tmp_path / "sweep") == sorted(cases)
+    assert find_cases(tmp_path / "sweep") == sorted(cases)      # no manifest: every case
+    # with a manifest: the cases it lists, in its order (the others are stale)
+    listed = sorted(cases)[::-1][:2]
+    (tmp_path / "sweep" / "manifest.csv").write_text(
+        "case_id,directory\n" + "".join(f"{c.name},{c.name}\n" for c in listed))
+    assert find_cases(tmp_path / "sweep") == listed
 
 
 def test_find_cases_errors_say_what_is_missing(tmp_path):

@@ -42,8 +42,11 @@ def fake_sbatch(tmp_path, monkeypatch):
 
 
 def _sweep(root: Path, n: int = 3) -> Path:
-    sweep_dir(root, n)
+    cases = sweep_dir(root, n)
     (root / "submit.sbatch").write_text("#!/bin/bash\n#SBATCH --array=1-3\n")
+    # a complete sweep: its manifest is written last
+    (root / "manifest.csv").write_text(
+        "case_id,directory\n" + "".join(f"{c.name},{c.name}\n" for c in cases))
     return root
 
 

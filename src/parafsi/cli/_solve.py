@@ -11,6 +11,7 @@ usage error (nothing ran).
 from __future__ import annotations
 
 import argparse
+import sys
 
 from .._exceptions import ParameterError
 from ._progress import progress_bar
@@ -93,6 +94,11 @@ def run(args: argparse.Namespace) -> int:
         if note:
             print(f"  note: {note}")
         return 0
+    if report.stale:
+        names = ", ".join(p.name for p in report.stale[:10])
+        more = f" and {len(report.stale) - 10} more" if len(report.stale) > 10 else ""
+        print(f"warning: {len(report.stale)} stale case folder(s) in {report.directory} not "
+              f"listed in its manifest.csv were not solved: {names}{more}", file=sys.stderr)
     n_ok, n_err = report.count("normal"), report.count("error")
     print(f"parafsi solve: {n} case(s) in {report.directory} with backend {backend} "
           f"({report.jobs} at a time): {n_ok} normal, {n_err} error in "

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -105,4 +106,30 @@ def read_case_json(path: str | os.PathLike) -> tuple[CaseConfig, dict[str, Any]]
         cfg = CaseConfig.from_dict(doc["case"], source=str(p))
     except (KeyError, ConfigError) as err:
         raise ReadError(f"{p}: invalid case: {err}") from err
+    _check_deck_digest(p, doc.get("deck_checksum_sha256"))
     return cfg, doc
+
+
+#: The digest line of a parafsi main.k (``parafsi.lsdyna_decks.deck``), in its header.
+_DECK_DIGEST_RE = re.compile(rb"^\$ sha256 ([0-9a-f]{64})\r?$", re.M)
+_DECK_HEADER_BYTES = 4096
+
+
+def _check_deck_digest(case_json: Path, recorded: Any) -> None:
+    """Refuse a case.json beside a main.k of another deck (an interrupted or mixed rewrite)."""
+    main = case_json.parent / "main.k"
+    if not recorded or not main.is_file():
+        return
+    try:
+        with open(main, "rb") as fh:
+            head = fh.read(_DECK_HEADER_BYTES)
+    except OSError as err:
+        raise ReadError(f"Cannot read {str(main)!r}: {err.strerror or err}.") from err
+    m = _DECK_DIGEST_RE.search(head)
+    found = None if m is None else m.group(1).decode()
+    if found != recorded:
+        raise ReadError(
+            f"{case_json.parent}: main.k (sha256 {found[:12] if found else 'missing'}) is not "
+            f"the deck case.json describes (sha256 {str(recorded)[:12]}): the folder mixes "
+            "two decks (an interrupted `parafsi decks` rerun?); rewrite it with parafsi "
+            "decks.")

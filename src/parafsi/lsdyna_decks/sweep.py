@@ -2,7 +2,8 @@
 
 Layout (DESIGN contract 2; docs/formats.md)::
 
-    OUT/manifest.csv          case_id, directory, kind, <swept section.key> ...
+    OUT/manifest.csv          case_id, directory, kind, <swept section.key> ..., deck_sha256
+                              (written last: a sweep without it is incomplete)
     OUT/submit.sbatch         Slurm job array (task n = data row n)
     OUT/run_local.sh          sequential local runner
     OUT/logs/                 Slurm output
@@ -29,19 +30,20 @@ from typing import Any
 
 from .._exceptions import WriteError
 from .._io import atomic_write_text
-from ..config import Sweep, write_case_json
+from ..config import CASE_JSON, Sweep, write_case_json
 from ..meshing.cases import MESH_SECTIONS, mesh_groups
 from .builders import IDS, build_deck
 from .check import CheckReport, check_deck
 from .deck import write_rendered
 from .jobs import JobScripts, write_job_scripts
 
-__all__ = ["MANIFEST", "MESH_SECTIONS", "CaseDeck", "SweepDecks", "manifest_rows",
+__all__ = ["MANIFEST", "MANIFEST_DIGEST", "MESH_SECTIONS", "CaseDeck", "SweepDecks", "manifest_rows",
            "mesh_groups", "write_case_deck", "write_sweep"]
 
 #: File name of the sweep manifest.
 MANIFEST = "manifest.csv"
-#: Sections whose values change the meshes (as in ``parafsi mesh``).
+#: Last manifest column: each case's deck digest (as in its case.json and main.k).
+MANIFEST_DIGEST = "deck_sha256"
 _CASE_ID_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]*$")
 
 
@@ -133,6 +135,13 @@ def write_case_deck(cfg, directory: str | os.PathLike, *, structure=None, air_bo
     report = check_deck(deck, rendered)
     report.raise_if_failed(f"Deck of case {cfg.case_id!r}")
     d = Path(directory)
+    # invalidate the old deck first: without case.json the folder is no case (solve and
+    # post pass it over) until the new deck and, last, its case.json are written
+    try:
+        (d / CASE_JSON).unlink(missing_ok=True)
+    except OSError as err:
+        raise WriteError(f"Cannot replace {str(d / CASE_JSON)!r}: "
+                         f"{err.strerror or err}.") from err
     write_rendered(d, rendered)
     files = tuple(rendered.files)
     extra: dict[str, Any] = {"deck": {
@@ -205,6 +214,12 @@ def write_sweep(sweep: Sweep, directory: str | os.PathLike, *,
     cases = sweep.cases()
     for cfg in cases:
         _check_case_id(cfg.case_id)
+    # the sweep is incomplete until its manifest is written, last
+    try:
+        (out / MANIFEST).unlink(missing_ok=True)
+    except OSError as err:
+        raise WriteError(f"Cannot replace {str(out / MANIFEST)!r}: "
+                         f"{err.strerror or err}.") from err
     decks: dict[str, CaseDeck] = {}
     done = 0
     for group in mesh_groups(cases):
@@ -217,9 +232,12 @@ def write_sweep(sweep: Sweep, directory: str | os.PathLike, *,
             done += 1
             if progress is not None:
                 progress(done, len(cases))
-    header, rows = manifest_rows(sweep)
-    manifest = atomic_write_text(out / MANIFEST, _manifest_text(header, rows))
     scripts = write_job_scripts(sweep.base, out, n_cases=len(cases), command=command)
+    header, rows = manifest_rows(sweep)
+    header.append(MANIFEST_DIGEST)
+    for row in rows:
+        row.append(decks[row[0]].checksum)
+    manifest = atomic_write_text(out / MANIFEST, _manifest_text(header, rows))
     return SweepDecks(directory=out, cases=tuple(decks[c.case_id] for c in cases),
                       manifest=manifest, scripts=scripts)
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import csv
+import io
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -10,17 +12,69 @@ from .._exceptions import ReadError
 from .._validation import check_integer
 from ..config import CASE_JSON
 
-__all__ = ["CaseOutcome", "SolveOptions", "SolveReport", "default_jobs", "find_cases"]
+__all__ = ["CaseOutcome", "SolveOptions", "SolveReport", "default_jobs", "find_cases",
+           "stale_cases"]
+
+#: The sweep manifest (``parafsi.lsdyna_decks.sweep.MANIFEST``).
+MANIFEST_FILE = "manifest.csv"
+#: Job scripts ``parafsi decks`` writes beside the manifest.
+_SWEEP_SCRIPTS = ("run_local.sh", "submit.sbatch")
 
 #: Outcome statuses of one case: ran to the end, failed, or handed to a batch system.
 STATUSES = ("normal", "error", "submitted")
 
 
-def find_cases(directory: str | os.PathLike) -> list[Path]:
-    """The case directories of a deck or sweep directory, sorted by path.
+def _manifest_dirs(d: Path) -> list[Path] | None:
+    """The case directories listed in ``d/manifest.csv`` in its order (None: no manifest)."""
+    manifest = d / MANIFEST_FILE
+    if not manifest.is_file():
+        return None
+    from .._io import read_utf8
 
-    A directory holding ``case.json`` is one case; otherwise every ``*/case.json`` one level
-    below is a case (the manifest's layout is not needed).
+    rows = list(csv.DictReader(io.StringIO(read_utf8(manifest, "sweep manifest"))))
+    out = []
+    for i, row in enumerate(rows, start=2):
+        sub = (row.get("directory") or row.get("case_id") or "").strip()
+        target = (d / sub).resolve() if sub else None
+        if target is None or target.parent != d.resolve():
+            raise ReadError(f"{manifest} line {i}: the case directory {sub!r} must be a "
+                            "folder of the sweep directory.")
+        out.append(d / sub)
+    return out
+
+
+def stale_cases(directory: str | os.PathLike) -> list[Path]:
+    """Case directories (``*/case.json``) of a sweep directory that its manifest.csv does
+    not list: left over from an earlier sweep written into the same folder; never solved.
+
+    Parameters
+    ----------
+    directory : path
+        A sweep directory.
+
+    Returns
+    -------
+    list of Path
+        Sorted; empty without a manifest or for a deck directory.
+    """
+    d = Path(directory)
+    listed = _manifest_dirs(d) if d.is_dir() else None
+    if listed is None or (d / CASE_JSON).is_file():
+        return []
+    names = {p.name for p in listed}
+    return sorted(p.parent for p in d.glob(f"*/{CASE_JSON}")
+                  if p.is_file() and p.parent.name not in names)
+
+
+def find_cases(directory: str | os.PathLike) -> list[Path]:
+    """The case directories of a deck or sweep directory.
+
+    A directory holding ``case.json`` is one case. A sweep directory with a
+    ``manifest.csv`` (written last by ``parafsi decks``) gives the cases it lists, in its
+    order; other case folders in it are stale (:func:`stale_cases`) and left alone. Without
+    a manifest every ``*/case.json`` one level below is a case, sorted by path, unless the
+    folder holds the job scripts of ``parafsi decks`` (then the manifest is missing because
+    the writing was interrupted, and the sweep is refused).
 
     Parameters
     ----------
@@ -42,6 +96,15 @@ def find_cases(directory: str | os.PathLike) -> list[Path]:
         raise ReadError(f"Deck directory {str(d)!r} does not exist or is not a directory.")
     if (d / CASE_JSON).is_file():
         return [d]
+    listed = _manifest_dirs(d)
+    if listed is not None:
+        if not listed:
+            raise ReadError(f"{d / MANIFEST_FILE} lists no case.")
+        return listed
+    if any((d / name).is_file() for name in _SWEEP_SCRIPTS):
+        raise ReadError(f"Sweep {str(d)!r} is incomplete: it has the job scripts of "
+                        f"`parafsi decks` but no {MANIFEST_FILE}, which is written last (an "
+                        "interrupted `parafsi decks`?); rerun parafsi decks into it.")
     cases = sorted(p.parent for p in d.glob(f"*/{CASE_JSON}") if p.is_file())
     if not cases:
         raise ReadError(f"No case in {str(d)!r}: expected {CASE_JSON} in it (a deck "
@@ -140,6 +203,8 @@ class SolveReport:
         Cases run at the same time.
     job_id : str, optional
         Batch job id (Slurm).
+    stale : tuple of Path
+        Case folders of the sweep directory its manifest does not list (not solved).
     """
 
     backend: str
@@ -148,6 +213,7 @@ class SolveReport:
     wall_time_s: float = 0.0
     jobs: int = 1
     job_id: str | None = None
+    stale: tuple[Path, ...] = ()
 
     def count(self, status: str) -> int:
         """Number of cases with ``status``."""

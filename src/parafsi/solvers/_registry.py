@@ -99,7 +99,8 @@ def solve(directory: str | os.PathLike, *, backend: str = "embedded",
     Parameters
     ----------
     directory : path
-        A deck directory (holding ``case.json``) or a sweep directory (``*/case.json``).
+        A deck directory (holding ``case.json``) or a sweep directory (the cases its
+        ``manifest.csv`` lists; without one every ``*/case.json``).
     backend : str, default: "embedded"
         A name in :data:`BACKENDS`: ``embedded``, ``lsdyna`` or ``slurm``.
     options : SolveOptions, optional
@@ -121,4 +122,9 @@ def solve(directory: str | os.PathLike, *, backend: str = "embedded",
     >>> report.count("normal")
     1
     """
-    return get_backend(backend).run(Path(directory), options or SolveOptions(), progress)
+    import dataclasses
+
+    from ._cases import stale_cases
+
+    report = get_backend(backend).run(Path(directory), options or SolveOptions(), progress)
+    return dataclasses.replace(report, stale=tuple(stale_cases(directory)))
