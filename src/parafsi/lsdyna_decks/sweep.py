@@ -37,8 +37,8 @@ from .check import CheckReport, check_deck
 from .deck import write_rendered
 from .jobs import JobScripts, write_job_scripts
 
-__all__ = ["MANIFEST", "MANIFEST_DIGEST", "MESH_SECTIONS", "CaseDeck", "SweepDecks", "manifest_rows",
-           "mesh_groups", "write_case_deck", "write_sweep"]
+__all__ = ["MANIFEST", "MANIFEST_DIGEST", "MESH_SECTIONS", "CaseDeck", "SweepDecks",
+           "manifest_rows", "mesh_groups", "write_case_deck", "write_sweep"]
 
 #: File name of the sweep manifest.
 MANIFEST = "manifest.csv"
