@@ -20,7 +20,10 @@ from typing import Any
 
 from .._exceptions import ParameterError
 
-__all__ = ["PREDICTORS", "add_args", "run"]
+__all__ = ["PREDICTORS", "STOP_SIGNALS", "add_args", "run"]
+
+#: Signals that stop ``parafsi watch`` cleanly (those the platform has).
+STOP_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP")
 
 
 def _analytic(cfg: Any, table: Any, args: argparse.Namespace, area: Any) -> Any:
@@ -193,7 +196,9 @@ def _summary_text(s: Any, predictor: Any) -> str:
     lat = s.latency_s
     c = s.counts
     bad = ", ".join(f"{k} {c[k]}" for k in ("garbage", "checksum", "malformed", "invalid_fix",
-                                            "poor_fix", "outlier", "source_errors") if c.get(k))
+                                            "poor_fix", "outlier", "source_errors", "garbage_dropped",
+                                            "log_suppressed", "wind_future",
+                                            "log_write_errors") if c.get(k))
     lines = [f"watch: {s.stop_reason}; {s.lines} input lines, {s.fixes} fixes, "
              f"{s.decisions} decisions ({s.go_decisions} GO"
              + (f", first at {s.first_go_utc}" if s.first_go_utc else "") + ")",
@@ -234,17 +239,22 @@ def run(args: argparse.Namespace) -> int:
                                  f"127.0.0.1:{args.http_port} ({err.strerror or err}).") from err
         print(f"watch: live view at http://127.0.0.1:{server.server_address[1]}/",
               file=sys.stderr)
-    previous = None
+    previous = {}
     if threading.current_thread() is threading.main_thread():
-        previous = signal.signal(signal.SIGINT, lambda signum, frame: stop.set())
+        # Ctrl-C, a service manager's SIGTERM and a closed terminal's SIGHUP all end the
+        # run the same way: end record, summary.json, exit 0
+        for name in STOP_SIGNALS:
+            sig = getattr(signal, name, None)
+            if sig is not None:
+                previous[sig] = signal.signal(sig, lambda signum, frame: stop.set())
     try:
         with progress_bar("watch", quiet=getattr(args, "quiet", False)) as progress:
             summary = WatchLoop(gps=args.gps, wind=args.wind, area=area, predictor=predictor,
                                 settings=settings, out_dir=out, emit=_print_line, stop=stop,
                                 progress=progress).run()
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
         if server is not None:
             server.shutdown()
             server.server_close()

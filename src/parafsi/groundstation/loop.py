@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from .. import __version__
-from .._exceptions import ParameterError
+from .._exceptions import ParameterError, WriteError
 from .._io import atomic_write_json
 from .._validation import check_integer, check_nonnegative, check_positive
 from ._clock import ReplayClock, WallClock, drain
@@ -66,6 +66,14 @@ __all__ = ["WatchLoop", "WatchSettings", "WatchSummary", "run_watch"]
 logger = logging.getLogger(__name__)
 
 _TIME_EPS_S = 1e-6       # POSIX-second floats resolve 0.24 us; compare with 1 us [s]
+
+#: A wind layer stamped more than this after its arrival is rejected (``future``) [s]:
+#: clocks of a wind sensor and the station may disagree by seconds, not minutes.
+MAX_LAYER_LEAD_S = 60.0
+#: Bad input lines (garbage, checksum, malformed) logged to input.jsonl per second of
+#: station time; the rest are counted (``log_suppressed``) with one ``suppressed`` record.
+MAX_BAD_LINES_LOGGED_PER_S = 20
+_BAD_LINE_STATUSES = frozenset({"garbage", "checksum", "malformed"})
 
 #: Wind-source status -> decision code when the profile is unusable.
 _WIND_FAULTS = {"missing": "wind_lost", "unreadable": "wind_unreadable",
@@ -300,6 +308,20 @@ class WatchLoop:
         self._input_log: JsonlLog | None = None
         self._view: LiveView | None = None
         self._started: float | None = None
+        self._bad_second, self._bad_logged, self._bad_suppressed_in_second = -1, 0, 0
+        self._cap_future_replay_layers()
+
+    def _cap_future_replay_layers(self) -> None:
+        """A replayed layer log must not outlast the replayed GPS log: a layer dated after
+        the last fix is delivered at that fix's time (and, more than MAX_LAYER_LEAD_S ahead,
+        rejected as ``future`` on arrival) instead of keeping the replay alive until then."""
+        gps = [r for r in self._replays if r.channel == "gps" and r.times]
+        if not gps:
+            return
+        limit = max(r.times[-1] for r in gps)
+        for r in self._replays:
+            if r.channel == "wind" and r.times and r.times[-1] > limit:
+                r.times = [min(t, limit) for t in r.times]
 
     # -- construction -----------------------------------------------------------------
     def _make_gps(self, gps: Any) -> str:
@@ -417,7 +439,10 @@ class WatchLoop:
             if self._input_log is not None:
                 self._input_log.close()
             if self.out_dir is not None:
-                atomic_write_json(self.out_dir / "summary.json", summary.to_dict())
+                try:
+                    atomic_write_json(self.out_dir / "summary.json", summary.to_dict())
+                except WriteError as err:      # a full disk must not end in a traceback
+                    logger.warning("summary.json not written: %s", err)
         return summary
 
     def _next_replay(self) -> ReplayFile | None:
@@ -523,13 +548,32 @@ class WatchLoop:
         else:
             status, message = self._ingest_layer(text, t)
             self.counts[f"wind_{status}"] += 1
-        self._log_input_event({"type": "input", "n": self._lines, "time_s": t,
-                               "time_utc": format_time(t), "channel": ln.channel,
-                               "source": ln.source, "status": status, "message": message,
-                               **encode_line(ln.data)})
+        if status in _BAD_LINE_STATUSES and not self._bad_line_budget(t):
+            self.counts["log_suppressed"] += 1
+        else:
+            self._log_input_event({"type": "input", "n": self._lines, "time_s": t,
+                                   "time_utc": format_time(t), "channel": ln.channel,
+                                   "source": ln.source, "status": status, "message": message,
+                                   **encode_line(ln.data)})
         if event is not None:
             self._fix_events += 1
         return event
+
+    def _bad_line_budget(self, t: float) -> bool:
+        """True while fewer than MAX_BAD_LINES_LOGGED_PER_S bad lines were logged in the
+        current second of station time (a flood does not fill the disk)."""
+        second = math.floor(t)
+        if second != self._bad_second:
+            if self._bad_suppressed_in_second:
+                self._log_input_event({"type": "suppressed", "time_s": float(self._bad_second),
+                                       "time_utc": format_time(self._bad_second),
+                                       "lines": self._bad_suppressed_in_second})
+            self._bad_second, self._bad_logged, self._bad_suppressed_in_second = second, 0, 0
+        if self._bad_logged < MAX_BAD_LINES_LOGGED_PER_S:
+            self._bad_logged += 1
+            return True
+        self._bad_suppressed_in_second += 1
+        return False
 
     def _ingest_layer(self, text: str, t: float) -> tuple[str, str]:
         if self._wind_stream is None:                   # pragma: no cover - guarded above
@@ -544,6 +588,10 @@ class WatchLoop:
             layer = parse_layer_line(text, self._wind_header)
         except Exception as err:
             return "garbage", str(err)
+        if layer.time_s is not None and layer.time_s > t + MAX_LAYER_LEAD_S:
+            return "future", (f"layer time {format_time(layer.time_s)} is "
+                              f"{layer.time_s - t:.0f} s after its arrival "
+                              f"{format_time(t)} (more than {MAX_LAYER_LEAD_S:g} s): rejected")
         self._wind_stream.add(layer, t)
         return "layer", f"{layer.altitude_m:g} m"
 
@@ -729,10 +777,15 @@ class WatchLoop:
         if lat.size:
             stats.update(p50=float(np.percentile(lat, 50)), p95=float(np.percentile(lat, 95)),
                          max=float(lat.max()), mean=float(lat.mean()))
-        counts = dict(sorted(self.counts.items()))
+        counts = collections.Counter(self.counts)
         for log in (self._decision_log, self._input_log):
-            if log is not None and log.errors:
-                counts["log_write_errors"] = counts.get("log_write_errors", 0) + log.errors
+            if log is not None:
+                counts["log_write_errors"] += log.errors
+                counts["log_rotations"] += log.rotations
+                counts["cut_log_lines_terminated"] += log.cut_lines_terminated
+        for src in self._live:
+            counts["garbage_dropped"] += getattr(src, "dropped", 0)
+        counts = {k: v for k, v in sorted(counts.items()) if v}
         return WatchSummary(stop_reason=self._stop_reason, lines=self._lines,
                             fixes=self._fix_events, decisions=self._decisions,
                             go_decisions=self._go, counts=counts, latency_s=stats,

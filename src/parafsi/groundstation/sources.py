@@ -17,6 +17,7 @@ advance (:class:`ReplayFile`), so the loop can schedule it on a simulated clock.
 from __future__ import annotations
 
 import logging
+import math
 import os
 import queue
 import re
@@ -97,6 +98,27 @@ class RawLine:
 
 # --------------------------------------------------------------------------------------------
 # Replay
+
+
+#: Lines per second a live source passes on that are not NMEA sentences with a valid
+#: checksum (CSV fixes, wind layers, garbage); the rest are dropped and counted
+#: (``garbage_dropped`` in the summary). Checksummed NMEA always passes.
+MAX_UNCHECKED_LINES_PER_S = 50
+
+
+def _nmea_checksum_ok(line: bytes) -> bool:
+    """``$...*hh`` with the XOR checksum right (cheap: the reader thread runs it per line)."""
+    line = line.strip()
+    if len(line) < 6 or line[:1] not in (b"$", b"!") or line[-3:-2] != b"*":
+        return False
+    try:
+        want = int(line[-2:], 16)
+    except ValueError:
+        return False
+    x = 0
+    for b in line[1:-3]:
+        x ^= b
+    return x == want
 
 
 def _split_lines(data: bytes) -> list[bytes]:
@@ -272,6 +294,8 @@ class LiveSource:
         self._stop = threading.Event()
         self._queue: queue.Queue | None = None
         self.errors = 0
+        self.dropped = 0
+        self._window_start, self._window_lines = -math.inf, 0
 
     def open(self) -> None:
         """Open the device or socket (idempotent)."""
@@ -283,6 +307,16 @@ class LiveSource:
         raise NotImplementedError
 
     def _put(self, data: bytes) -> None:
+        if not _nmea_checksum_ok(data):
+            # anything but a checksummed NMEA sentence is rate-limited: a flood of garbage
+            # is counted and dropped here, so it cannot starve the valid fixes behind it
+            now = time.monotonic()
+            if now - self._window_start >= 1.0:
+                self._window_start, self._window_lines = now, 0
+            if self._window_lines >= MAX_UNCHECKED_LINES_PER_S:
+                self.dropped += 1
+                return
+            self._window_lines += 1
         self._queue.put(RawLine(channel=self.channel, data=data, source=self.name,
                                 wall_time_s=time.time(), perf_s=time.perf_counter()))
 
