@@ -195,10 +195,10 @@ def _print_line(line: str) -> None:
 def _summary_text(s: Any, predictor: Any) -> str:
     lat = s.latency_s
     c = s.counts
-    bad = ", ".join(f"{k} {c[k]}" for k in ("garbage", "checksum", "malformed", "invalid_fix",
-                                            "poor_fix", "outlier", "source_errors", "garbage_dropped",
-                                            "log_suppressed", "wind_future",
-                                            "log_write_errors") if c.get(k))
+    keys = ("garbage", "checksum", "malformed", "invalid_fix", "poor_fix", "outlier",
+            "source_errors", "garbage_dropped", "log_suppressed", "wind_future",
+            "log_write_errors")
+    bad = ", ".join(f"{k} {c[k]}" for k in keys if c.get(k))
     lines = [f"watch: {s.stop_reason}; {s.lines} input lines, {s.fixes} fixes, "
              f"{s.decisions} decisions ({s.go_decisions} GO"
              + (f", first at {s.first_go_utc}" if s.first_go_utc else "") + ")",
