@@ -1,6 +1,8 @@
 """Atomic file writing: write to a temporary file in the same folder, then rename.
 
 A reader never sees a half-written file, and a failed write leaves the old file intact.
+The hidden temporary of a write killed outright (SIGKILL, power loss) is removed by the
+next write of the same file once it is :data:`STALE_TEMPORARY_AGE_S` old.
 """
 
 from __future__ import annotations
@@ -8,15 +10,17 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import tempfile
+import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any
 
 from ._exceptions import ReadError, WriteError
 
-__all__ = ["atomic_open", "atomic_path", "atomic_write_bytes", "atomic_write_json",
-           "atomic_write_text", "read_utf8"]
+__all__ = ["STALE_TEMPORARY_AGE_S", "atomic_open", "atomic_path", "atomic_write_bytes",
+           "atomic_write_json", "atomic_write_text", "clean_stale_temporaries", "read_utf8"]
 
 
 def read_utf8(path: str | os.PathLike, what: str, *, error: type[Exception] = ReadError,
@@ -60,6 +64,44 @@ def _ordinary_mode() -> int:
     return 0o666 & ~umask
 
 
+#: A hidden temporary of ours untouched for this long is a leftover of a killed write and
+#: is removed by the next write of the same file [s] (a live write keeps its mtime fresh).
+STALE_TEMPORARY_AGE_S = 15 * 60.0
+
+
+def clean_stale_temporaries(target: Path, prefix: str, suffix: str) -> int:
+    """Remove ``prefix + 8 random characters + suffix`` files beside ``target`` (the names
+    :func:`tempfile.mkstemp` gave our own temporaries) not modified for
+    :data:`STALE_TEMPORARY_AGE_S`; return how many were removed. Errors are ignored: the
+    cleaning never stops a write.
+
+    Parameters
+    ----------
+    target : Path
+        The file about to be written.
+    prefix, suffix : str
+        The temporary-name pattern of that file's writes.
+    """
+    pattern = re.compile(re.escape(prefix) + r"[A-Za-z0-9_]{8}" + re.escape(suffix) + "$")
+    now = time.time()
+    removed = 0
+    try:
+        entries = list(os.scandir(target.parent))
+    except OSError:
+        return 0
+    for e in entries:
+        if not pattern.match(e.name):
+            continue
+        try:
+            if e.is_file(follow_symlinks=False) and \
+                    now - e.stat(follow_symlinks=False).st_mtime > STALE_TEMPORARY_AGE_S:
+                os.unlink(e.path)
+                removed += 1
+        except OSError:
+            continue
+    return removed
+
+
 def _fail(target: Path, err: OSError) -> WriteError:
     return WriteError(f"Cannot write {str(target)!r}: {err.strerror or err}.")
 
@@ -73,6 +115,7 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     target = Path(path)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
+        clean_stale_temporaries(target, f".{target.stem}.", target.suffix or ".tmp")
         fd, tmp = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=target.suffix or ".tmp",
                                    dir=target.parent)
         os.close(fd)
@@ -103,6 +146,7 @@ def atomic_open(path: str | os.PathLike, mode: str = "w", *, encoding: str | Non
     target = Path(path)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
+        clean_stale_temporaries(target, f".{target.name}.", ".tmp")
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     except OSError as err:
         raise _fail(target, err) from err
