@@ -147,3 +147,40 @@ def test_tethered_release_does_not_drift():
 def test_release_limits(kw, match):
     with pytest.raises(ParameterError, match=match):
         Release(latitude_deg=40.0, longitude_deg=116.0, **kw)
+
+
+def test_watch_monte_carlo_predictor_says_below_deployment_height():
+    # the ground station's Monte Carlo predictor turns a release too low to deploy into
+    # the NO-GO code below_deployment_height (not a GO on the deployed samples)
+    from pathlib import Path
+
+    from parafsi.config import load_sweep
+    from parafsi.groundstation.dynamics_adapter import (
+        BelowDeploymentHeight,
+        MonteCarloPredictor,
+    )
+    from parafsi.groundstation.geodesy import LocalFrame
+    from parafsi.groundstation.predictor import ReleaseState
+    from parafsi.groundstation.wind import WindProfile as StationWind
+    from parafsi.surrogate import AeroTable
+
+    ex = Path(__file__).resolve().parents[2] / "examples"
+    cfg = next(c for c in load_sweep(ex / "paper_dgb.toml").cases()
+               if c.case.kind == "finite_mass")
+    frame = LocalFrame(lat0_rad=math.radians(40.0), lon0_rad=math.radians(116.0),
+                       ground_altitude_m=50.0)
+    pred = MonteCarloPredictor.from_case(cfg, AeroTable.read(ex / "aero_table"), samples=100,
+                                         frame=frame)
+    wind = StationWind.from_speed_direction([0.0, 500.0], [3.0, 3.0], [0.0, 0.0])
+    for height, deploys in ((44.0, False), (146.0, True)):
+        lat, lon, alt = frame.to_geodetic(0.0, 0.0, -height)
+        state = ReleaseState(time_s=0.0, north_m=0.0, east_m=0.0, down_m=-height,
+                             v_north_m_s=0.0, v_east_m_s=0.0, v_down_m_s=0.0,
+                             lat_rad=float(lat), lon_rad=float(lon),
+                             altitude_msl_m=float(alt), fix_time_s=0.0, extrapolation_s=0.0,
+                             fixes_used=4)
+        if deploys:
+            assert pred.predict(state, wind).radius_m > 0
+        else:
+            with pytest.raises(BelowDeploymentHeight, match="below deployment height"):
+                pred.predict(state, wind)

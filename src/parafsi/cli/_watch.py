@@ -52,6 +52,9 @@ def _speed(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number or 'max', got {text!r}") from err
     if not (v > 0 and math.isfinite(v)):
         raise argparse.ArgumentTypeError(f"speed must be > 0 (or 'max'), got {text!r}")
+    if v < 0.01:
+        raise argparse.ArgumentTypeError(f"speed must be >= 0.01 (a replay of minutes must "
+                                         f"not take days; or 'max'), got {text!r}")
     return v
 
 

@@ -27,7 +27,8 @@ DECISION_CODES = (
     "go", "go_held", "confirming", "receding", "overlap_low",
     "no_fix", "stale_fix", "no_velocity", "invalid_fix", "poor_fix", "outlier",
     "out_of_order", "no_wind", "wind_lost", "wind_unreadable", "wind_expired",
-    "wind_coverage", "below_ground", "not_finite", "prediction_failed", "skipped",
+    "wind_coverage", "below_ground", "below_deployment_height", "not_finite",
+    "prediction_failed", "skipped",
     "internal_error",
 )
 

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from .._exceptions import SimulationError
 from .._validation import check_integer
 from .geodesy import LocalFrame
 from .predictor import Prediction, ReleaseState
@@ -30,6 +31,11 @@ __all__ = ["DEFAULT_WATCH_SAMPLES", "MonteCarloPredictor"]
 #: 1 s budget of a 1 Hz receiver with room for a busy machine; the 95 % radius then carries a
 #: sampling error of a few per cent.
 DEFAULT_WATCH_SAMPLES = 200
+
+
+
+class BelowDeploymentHeight(SimulationError):
+    """The release is too low for the canopy to deploy (NO-GO ``below_deployment_height``)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -109,6 +115,12 @@ class MonteCarloPredictor:
         pred = monte_carlo(self._release(release), wind.to_dynamics(), self.table,
                            self.system, self.uncertainty, atmosphere=self.atmosphere,
                            model=self.model, settings=self.settings, nominal=False)
+        if not pred.deploys or pred.probability < pred.requested_probability - 1e-12:
+            from ..dynamics.decision import CircleArea, decide_release
+
+            reason = decide_release(pred, CircleArea(center_ne_m=pred.mean_ne_m,
+                                                     radius_m=1.0e9)).reason
+            raise BelowDeploymentHeight(reason.removeprefix("NO-GO: "))
         if self.frame is not None:
             n, e, _ = self.frame.to_ned(math.radians(pred.latitude_deg),
                                         math.radians(pred.longitude_deg),

@@ -37,6 +37,7 @@ from ._clock import ReplayClock, WallClock, drain
 from ._timefmt import format_time
 from .area import CircleArea, PolygonArea
 from .decision import Decision, DecisionSettings, ReleaseDecider
+from .dynamics_adapter import BelowDeploymentHeight
 from .estimator import EstimatorSettings, ReleaseStateEstimator
 from .fixes import GpsDecoder
 from .liveview import LiveView, ViewSnapshot
@@ -67,6 +68,10 @@ logger = logging.getLogger(__name__)
 
 _TIME_EPS_S = 1e-6       # POSIX-second floats resolve 0.24 us; compare with 1 us [s]
 
+#: Slowest replay accepted (a recording of minutes must not take years).
+MIN_REPLAY_SPEED = 0.01
+#: Shortest heartbeat accepted [s].
+MIN_HEARTBEAT_S = 0.05
 #: A wind layer stamped more than this after its arrival is rejected (``future``) [s]:
 #: clocks of a wind sensor and the station may disagree by seconds, not minutes.
 MAX_LAYER_LEAD_S = 60.0
@@ -87,10 +92,11 @@ class WatchSettings:
     Parameters
     ----------
     speed : float, default: 1.0
-        Replay speed, a multiple of the recorded speed (``math.inf``: as fast as possible).
+        Replay speed, a multiple of the recorded speed, >= :data:`MIN_REPLAY_SPEED`
+        (``math.inf``: as fast as possible).
     heartbeat_s : float, default: 1.5
         A timer decision is emitted when none was for this long [s]: 1.5 periods of a 1 Hz
-        receiver, so timer lines appear only when a fix is late.
+        receiver, so timer lines appear only when a fix is late; >= :data:`MIN_HEARTBEAT_S`.
     max_fixes : int or None, default: None
         Stop after this many fix lines (usable or not).
     duration_s : float or None, default: None
@@ -135,11 +141,16 @@ class WatchSettings:
     track_points: int = 600
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.speed, (int, float)) and self.speed > 0
+        if not (isinstance(self.speed, (int, float)) and self.speed >= MIN_REPLAY_SPEED
                 and not math.isnan(self.speed)):
-            raise ParameterError(f"WatchSettings: 'speed' must be > 0 (math.inf: as fast as "
-                                 f"possible). Got {self.speed!r} instead.")
+            raise ParameterError(f"WatchSettings: 'speed' must be >= {MIN_REPLAY_SPEED:g} "
+                                 f"(math.inf: as fast as possible). Got {self.speed!r} "
+                                 "instead.")
         check_positive("WatchSettings", "heartbeat_s", self.heartbeat_s, unit="s")
+        if self.heartbeat_s < MIN_HEARTBEAT_S:
+            raise ParameterError(f"WatchSettings: 'heartbeat_s' must be >= "
+                                 f"{MIN_HEARTBEAT_S:g} s (timer lines at most 20 per second). "
+                                 f"Got {self.heartbeat_s!r} s instead.")
         if self.max_fixes is not None:
             check_integer("WatchSettings", "max_fixes", self.max_fixes, minimum=1)
         if self.duration_s is not None:
@@ -661,6 +672,8 @@ class WatchLoop:
                 state, None, None
         try:
             pred = self.predictor.predict(state, poll.profile)
+        except BelowDeploymentHeight as err:
+            return dec.fault("below_deployment_height", str(err)), state, None, None
         except Exception as err:
             logger.warning("predictor failed: %s", err, exc_info=True)
             return dec.fault("prediction_failed", f"predictor failed: {err}"), state, None, None
