@@ -160,6 +160,16 @@ def test_predict_release_ranges(tmp_path, capsys, release, extra, needle):
     assert_one_error(code, err, needle)
 
 
+@pytest.mark.parametrize("circle, needle", [
+    ("40,400,100", "longitude_deg"),
+    ("116,40,100", "latitude_deg"),
+    ("40,100,100", "km from the release"),
+])
+def test_predict_area_circle_ranges(tmp_path, capsys, circle, needle):
+    code, _, err = run_cli([*PREDICT, "--area-circle", circle, "-o", tmp_path / "p"], capsys)
+    assert_one_error(code, err, needle)
+
+
 def test_absurd_wind_speed(tmp_path, capsys):
     w = tmp_path / "wind.csv"
     w.write_text("altitude_agl_m,speed_m_s,direction_deg\n10,5,270\n100,999,270\n",

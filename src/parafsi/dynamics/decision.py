@@ -98,8 +98,19 @@ class CircleArea:
     @classmethod
     def from_geodetic(cls, latitude_deg: float, longitude_deg: float, radius_m: float,
                       frame: LocalFrame) -> CircleArea:
-        """A circle given by its centre's latitude/longitude [deg] and radius [m]."""
+        """A circle given by its centre's latitude/longitude [deg] and radius [m] (the
+        centre within :data:`MAX_AREA_DISTANCE_M` of the frame's origin)."""
+        check_interval("CircleArea", "latitude_deg", latitude_deg, low=-90.0, high=90.0,
+                       unit="deg")
+        check_interval("CircleArea", "longitude_deg", longitude_deg, low=-180.0, high=360.0,
+                       unit="deg")
         ned = frame.to_ned(latitude_deg, longitude_deg)
+        dist = float(np.hypot(ned[0], ned[1]))
+        if dist > MAX_AREA_DISTANCE_M:
+            raise ParameterError(
+                f"CircleArea: the centre {latitude_deg:g}, {longitude_deg:g} lies "
+                f"{dist / 1000:.0f} km from the release (more than "
+                f"{MAX_AREA_DISTANCE_M / 1000:.0f} km); check the coordinates (LAT,LON).")
         return cls(center_ne_m=ned[:2], radius_m=radius_m)
 
     @property
