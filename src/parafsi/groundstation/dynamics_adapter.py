@@ -115,7 +115,8 @@ class MonteCarloPredictor:
         pred = monte_carlo(self._release(release), wind.to_dynamics(), self.table,
                            self.system, self.uncertainty, atmosphere=self.atmosphere,
                            model=self.model, settings=self.settings, nominal=False)
-        if not pred.deploys or pred.probability < pred.requested_probability - 1e-12:
+        wanted = getattr(pred, "requested_probability", math.nan)
+        if not getattr(pred, "deploys", True) or pred.probability < wanted - 1e-12:
             from ..dynamics.decision import CircleArea, decide_release
 
             reason = decide_release(pred, CircleArea(center_ne_m=pred.mean_ne_m,
