@@ -31,6 +31,7 @@ __all__ = [
     "CircleArea",
     "PolygonArea",
     "ReleaseDecision",
+    "check_lonlat",
     "circle_intersection_area",
     "decide_release",
     "first_area_feature",
@@ -41,6 +42,9 @@ __all__ = [
     "read_landing_area",
 ]
 
+#: Farthest landing-area position from the release frame's origin [m]: beyond it a file
+#: is taken for a wrong one (or a swapped [lat, lon]) rather than an airdrop target.
+MAX_AREA_DISTANCE_M = 200_000.0
 #: Segments per quarter circle of the shapely buffer (area error 0.01 %).
 QUAD_SEGMENTS = 64
 
@@ -114,7 +118,8 @@ class CircleArea:
     @classmethod
     def from_geodetic(cls, latitude_deg: float, longitude_deg: float, radius_m: float,
                       frame: LocalFrame, *, name: str = "circle") -> CircleArea:
-        """A circle given by its centre's latitude/longitude [deg] and radius [m].
+        """A circle given by its centre's latitude/longitude [deg] and radius [m], the centre
+        within :data:`MAX_AREA_DISTANCE_M` of the frame's origin.
 
         Parameters
         ----------
@@ -131,7 +136,17 @@ class CircleArea:
         -------
         CircleArea
         """
+        check_interval("CircleArea", "latitude_deg", latitude_deg, low=-90.0, high=90.0,
+                       unit="deg")
+        check_interval("CircleArea", "longitude_deg", longitude_deg, low=-180.0, high=360.0,
+                       unit="deg")
         ned = frame.to_ned(latitude_deg, longitude_deg)
+        dist = float(np.hypot(ned[0], ned[1]))
+        if dist > MAX_AREA_DISTANCE_M:
+            raise ParameterError(
+                f"CircleArea: the centre {latitude_deg:g}, {longitude_deg:g} lies "
+                f"{dist / 1000:.0f} km from the release (the frame's origin; more than "
+                f"{MAX_AREA_DISTANCE_M / 1000:.0f} km); check the coordinates (LAT,LON).")
         return cls(center_ne_m=ned[:2], radius_m=radius_m, frame=frame, name=name)
 
     @property
@@ -285,7 +300,8 @@ def overlap_fraction(center_ne_m: ArrayLike, radius_m: float,
 
 
 #: Codes of :class:`ReleaseDecision`: GO, or why not.
-RELEASE_CODES = ("go", "overlap_low", "wind_coverage", "wind_gap")
+RELEASE_CODES = ("go", "overlap_low", "area_too_small", "below_deployment_height",
+                 "wind_coverage", "wind_gap")
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -309,6 +325,9 @@ class ReleaseDecision:
         From the predicted centre to the landing area (its centroid) [m].
     reason : str
         One sentence with the numbers behind the decision.
+    n_not_deployed : int
+        Monte Carlo samples that reached the ground before line stretch (counted outside
+        the circle).
     """
 
     go: bool
@@ -319,6 +338,7 @@ class ReleaseDecision:
     probability: float
     distance_m: float
     reason: str
+    n_not_deployed: int = 0
 
 
 def meets_threshold(fraction: float, threshold: float) -> bool:
@@ -384,6 +404,11 @@ def decide_release(prediction, area: CircleArea | PolygonArea, *,
     bearing = math.degrees(math.atan2(off[1], off[0])) % 360.0
     p = prediction.probability
     circle = f"the {p:.0%} circle (r = {r:.1f} m)"
+    n_nd = int(getattr(prediction, "n_not_deployed", 0))
+    n_all = int(getattr(prediction, "n_samples", 0)) + int(getattr(prediction, "n_failed", 0))
+    wanted = getattr(prediction, "requested_probability", math.nan)
+    h_full = getattr(prediction, "full_inflation_height_m", None)
+    margin = getattr(prediction, "deployment_margin_m", math.nan)
     coverage = None
     if wind is not None:
         if release_height_m is None:
@@ -394,23 +419,43 @@ def decide_release(prediction, area: CircleArea | PolygonArea, *,
         code, go = coverage.code, False
         reason = (f"NO-GO: {coverage.reason} ({frac:.1%} of {circle} would lie inside the "
                   "landing area).")
+    elif not getattr(prediction, "deploys", True):
+        where = ("the nominal descent lands before the end of opening"
+                 if h_full is None or math.isnan(h_full) else
+                 f"the nominal descent ends its opening {h_full:.1f} m above ground")
+        reason = (f"NO-GO: below deployment height: {where}, less than the {margin:g} m "
+                  f"margin; {n_nd} of {n_all} samples reached the ground before line "
+                  "stretch.")
+        go, code = False, "below_deployment_height"
+    elif p < wanted - 1e-12:
+        reason = (f"NO-GO: below deployment height: {n_nd} of {n_all} samples reached the "
+                  f"ground before line stretch, so no circle holds {wanted:.0%} of the "
+                  f"samples (the largest holds {p:.1%}).")
+        go, code = False, "below_deployment_height"
     elif meets_threshold(frac, threshold):
         code, go = "go", True
         reason = (f"GO: {frac:.1%} of {circle} lies inside the landing area "
                   f"(threshold {threshold:.0%}).")
     elif area.area_m2 < threshold * math.pi * r * r:
-        code, go = "overlap_low", False
         reason = (f"NO-GO: {frac:.1%} of {circle} is inside; the landing area "
                   f"({area.area_m2:.0f} m2) is smaller than {threshold:.0%} of the circle "
                   f"({threshold * math.pi * r * r:.0f} m2), so the criterion cannot be met "
                   "at this radius.")
+        go, code = False, "area_too_small"
     else:
         code, go = "overlap_low", False
         reason = (f"NO-GO: only {frac:.1%} of {circle} is inside the landing area "
                   f"(threshold {threshold:.0%}); the area centre is {dist:.1f} m from the "
                   f"predicted impact, bearing {bearing:.0f} deg.")
+    if go and n_nd:
+        reason = reason[:-1] + f"; {n_nd} of {n_all} samples did not deploy (outside)."
     return ReleaseDecision(go=go, code=code, fraction=frac, threshold=threshold, radius_m=r,
-                           probability=p, distance_m=dist, reason=reason)
+                           probability=p, distance_m=dist, reason=reason,
+                           n_not_deployed=n_nd)
+
+
+def _no_constant(name: str):
+    raise json.JSONDecodeError(f"{name} is not a number in JSON (RFC 8259)", name, 0)
 
 
 def load_geojson(path: str | os.PathLike) -> dict:
@@ -427,10 +472,11 @@ def load_geojson(path: str | os.PathLike) -> dict:
         The file is unreadable, not JSON, or not a JSON object.
     """
     p = Path(path)
+    from .._io import read_utf8
+
     try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
-    except OSError as err:
-        raise ReadError(f"Cannot read landing area {str(p)!r}: {err.strerror or err}.") from err
+        doc = json.loads(read_utf8(p, "landing area", allow_empty=False),
+                         parse_constant=_no_constant)
     except json.JSONDecodeError as err:
         raise ReadError(f"Landing area {str(p)!r} is not valid JSON: {err}.") from err
     if not isinstance(doc, dict):
@@ -471,7 +517,8 @@ def first_area_feature(doc: dict, source: str) -> tuple[str, Any, dict]:
                     "with a 'radius_m' property.")
 
 
-def _project_rings(polys_deg: list, frame: LocalFrame) -> Any:
+def _project_rings(polys_deg: list, frame: LocalFrame, *, source: str = "",
+                   check_distance: bool = False) -> Any:
     from shapely.geometry import MultiPolygon, Polygon
 
     polys = []
@@ -480,6 +527,8 @@ def _project_rings(polys_deg: list, frame: LocalFrame) -> Any:
         for ring in poly:
             a = np.asarray([pt[:2] for pt in ring], float)
             ned = frame.to_ned(a[:, 1], a[:, 0])
+            if check_distance:
+                _check_distance(source, ned)
             rings.append(np.stack([ned[:, 1], ned[:, 0]], axis=1))      # x = east, y = north
         polys.append(Polygon(rings[0], rings[1:]))
     return MultiPolygon(polys) if len(polys) > 1 else polys[0]
@@ -493,35 +542,53 @@ def _ring_positions(kind: str, coords: Any, source: str) -> list:
             if arr.ndim != 2 or arr.shape[0] < 4:
                 raise ReadError(f"Landing area {source!r}: a polygon ring needs >= 4 "
                                 "[lon, lat] positions (closed).")
-            _check_geodetic(source, arr[:, 1], arr[:, 0])
+            check_lonlat(arr, source)
     return polys_deg
 
 
-def _check_geodetic(source: str, latitude_deg: ArrayLike, longitude_deg: ArrayLike) -> None:
-    """Refuse positions outside latitude [-90, 90] deg / longitude [-180, 360] deg or NaN.
+def check_lonlat(positions: ArrayLike, where: str) -> NDArray[np.float64]:
+    """GeoJSON [lon, lat] positions as an (n, 2) array, after the range checks.
 
     Parameters
     ----------
-    source : str
-        What is checked, for the message.
-    latitude_deg, longitude_deg : array_like
-        Positions [deg].
+    positions : array_like, shape (n, >=2)
+        [lon, lat(, alt)] positions [deg].
+    where : str
+        The file, for the message.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        [lon, lat] [deg].
 
     Raises
     ------
     ReadError
-        Naming the first bad position (a swapped [lat, lon] pair shows as a latitude
-        beyond 90 deg only for longitudes beyond 90 deg; GeoJSON order is [lon, lat]).
+        A position is not finite (NaN), or outside longitude [-180, 180] / latitude
+        [-90, 90] deg (the message says when it looks like a swapped [lat, lon]).
     """
-    lat = np.atleast_1d(np.asarray(latitude_deg, float))
-    lon = np.atleast_1d(np.asarray(longitude_deg, float))
-    bad = ~(np.isfinite(lat) & np.isfinite(lon) & (np.abs(lat) <= 90.0)
-            & (lon >= -180.0) & (lon <= 360.0))
+    arr = np.asarray(positions, float)
+    arr = arr.reshape(-1, arr.shape[-1])[:, :2]
+    if not np.all(np.isfinite(arr)):
+        raise ReadError(f"Landing area {where!r}: a position is not a finite number "
+                        f"(e.g. NaN): {arr[~np.all(np.isfinite(arr), axis=1)][0].tolist()}.")
+    bad = (np.abs(arr[:, 1]) > 90.0) | (np.abs(arr[:, 0]) > 180.0)
     if np.any(bad):
-        k = int(np.flatnonzero(bad)[0])
-        raise ReadError(f"Landing area {source!r}: position [lon, lat] = [{lon[k]}, {lat[k]}] "
-                        "deg is outside longitude [-180, 360] / latitude [-90, 90] deg "
-                        "(GeoJSON order is [lon, lat]).")
+        first = arr[bad][0].tolist()
+        hint = (" It looks like [lat, lon]: GeoJSON positions are [lon, lat] (RFC 7946)."
+                if abs(first[0]) <= 90.0 and abs(first[1]) <= 180.0 else "")
+        raise ReadError(f"Landing area {where!r}: position [lon, lat] = {first} deg is "
+                        f"outside longitude [-180, 180] / latitude [-90, 90] deg.{hint}")
+    return arr
+
+
+def _check_distance(source: str, ned: NDArray) -> None:
+    """Refuse an area farther than :data:`MAX_AREA_DISTANCE_M` from the frame's origin."""
+    dist = float(np.max(np.hypot(ned[..., 0], ned[..., 1])))
+    if dist > MAX_AREA_DISTANCE_M:
+        raise ReadError(f"Landing area {source!r} lies {dist / 1000:.0f} km from the release "
+                        f"(more than {MAX_AREA_DISTANCE_M / 1000:.0f} km); check the file and "
+                        "its [lon, lat] order (RFC 7946).")
 
 
 def read_landing_area(path: str | os.PathLike, frame: LocalFrame | None = None, *,
@@ -568,7 +635,7 @@ def read_landing_area(path: str | os.PathLike, frame: LocalFrame | None = None, 
     try:
         if kind == "Point":
             lon, lat = (float(v) for v in coords[:2])
-            _check_geodetic(source, lat, lon)
+            check_lonlat([[lon, lat]], source)
             radius = check_positive("read_landing_area", "radius_m", props["radius_m"],
                                     unit="m")
             if frame is not None:
@@ -578,8 +645,9 @@ def read_landing_area(path: str | os.PathLike, frame: LocalFrame | None = None, 
             return CircleArea(center_ne_m=(0.0, 0.0), radius_m=radius, frame=ground, name=name)
         polys_deg = _ring_positions(kind, coords, source)
         if frame is not None:
-            return PolygonArea(geometry=_project_rings(polys_deg, frame), frame=frame,
-                               name=name)
+            return PolygonArea(geometry=_project_rings(polys_deg, frame, source=source,
+                                                       check_distance=True),
+                               frame=frame, name=name)
         pts = np.array([pt[:2] for poly in polys_deg for ring in poly for pt in ring], float)
         lon0, lat0 = pts[:, 0].mean(), pts[:, 1].mean()
         frame0 = LocalFrame.on_ground(lat0_rad=math.radians(lat0), lon0_rad=math.radians(lon0),

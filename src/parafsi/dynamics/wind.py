@@ -553,13 +553,9 @@ def read_wind_file(path: str | os.PathLike, *,
         invalid profile (e.g. a repeated altitude, a negative speed, a 99999 m level).
     """
     p = Path(path)
-    try:
-        text = p.read_bytes().decode("utf-8")
-    except OSError as err:
-        raise ReadError(f"Cannot read wind profile {str(p)!r}: {err.strerror or err}.") from err
-    except UnicodeDecodeError as err:
-        raise ReadError(f"Wind profile {str(p)!r} is not UTF-8 text (byte {err.start}).") \
-            from err
+    from .._io import read_utf8
+
+    text = read_utf8(p, "wind profile")
     suffix = p.suffix if p.suffix.lower() in PROFILE_READERS else ".csv"
     return read_profile_text(text, source=str(p), suffix=suffix,
                              roughness_length_m=roughness_length_m)

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from .._exceptions import SimulationError
 from .._validation import check_integer
 from ..dynamics.geodesy import LocalFrame
 from ..dynamics.wind import WindProfile
@@ -33,6 +34,11 @@ __all__ = ["DEFAULT_WATCH_SAMPLES", "DEFAULT_WATCH_SAMPLING", "MonteCarloPredict
 DEFAULT_WATCH_SAMPLES = 256
 #: Sampling of the online Monte Carlo (``MonteCarloSettings.sampling``).
 DEFAULT_WATCH_SAMPLING = "sobol"
+
+
+
+class BelowDeploymentHeight(SimulationError):
+    """The release is too low for the canopy to deploy (NO-GO ``below_deployment_height``)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -115,6 +121,13 @@ class MonteCarloPredictor:
         pred = monte_carlo(self._release(release), wind, self.table,
                            self.system, self.uncertainty, atmosphere=self.atmosphere,
                            model=self.model, settings=self.settings, nominal=False)
+        wanted = getattr(pred, "requested_probability", math.nan)
+        if not getattr(pred, "deploys", True) or pred.probability < wanted - 1e-12:
+            from ..dynamics.decision import CircleArea, decide_release
+
+            reason = decide_release(pred, CircleArea(center_ne_m=pred.mean_ne_m,
+                                                     radius_m=1.0e9)).reason
+            raise BelowDeploymentHeight(reason.removeprefix("NO-GO: "))
         if self.frame is not None:
             n, e, _ = self.frame.to_ground_ned(math.radians(pred.latitude_deg),
                                         math.radians(pred.longitude_deg),
