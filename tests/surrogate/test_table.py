@@ -100,7 +100,7 @@ def _edit_csv(path, edit):
     ("opening.csv", lambda f: f.__setitem__("t_over_t_fill", f["t_over_t_fill"] + 0.1),
      r"opening\.csv.*'t_over_t_fill' must start at 0"),
     ("opening_cx.csv", lambda f: f.__setitem__("cx", 0.0),
-     r"opening_cx\.csv.*'cx'.*must be > 0"),
+     r"opening_cx\.csv.*'cx' must satisfy 0 < cx <= 10"),
 ])
 def test_read_rejects_broken_tables_naming_file_and_column(tmp_path, file, edit, match):
     simple_table().write(tmp_path)

@@ -19,12 +19,15 @@ from .._exceptions import ParafsiError
 __all__ = [
     "CX_COLUMNS",
     "OPENING_COLUMNS",
+    "PHYSICAL_RANGES",
     "STATIC_COEFFICIENTS",
     "check_bool_column",
     "check_columns",
     "check_float_column",
     "check_grid",
+    "check_physical",
     "check_range",
+    "out_of_physical_range",
 ]
 
 #: Static coefficient columns of ``static.csv`` with their parity in angle of attack.
@@ -32,6 +35,53 @@ STATIC_COEFFICIENTS: dict[str, str] = {"c_t": "even", "c_n": "odd", "c_m": "odd"
 OPENING_COLUMNS = ("t_over_t_fill", "drag_area_ratio", "drag_area_ratio_sigma",
                    "projected_area_ratio", "projected_area_ratio_sigma")
 CX_COLUMNS = ("mass_ratio", "cx", "cx_sigma", "extrapolated")
+
+#: Physical range of every aerodynamic quantity, used both on the summary rows before a fit
+#: and when a table is read or built: name -> (low, high, low_open). ``low_open`` True means
+#: low itself is out of range. The bounds are far outside any parachute's values (a DGB has
+#: C_T ~ 0.55, |C_N| < 0.3, Cx 1-2, n 2-12) and only catch impossible numbers: a sign error,
+#: a unit slip (1e3), a 1e30 "missing" sentinel. C_T, C_N: force over q S0 (no canopy drags
+#: more than ~1.5 S0 q); C_m: moment over q S0 D0 about the confluence point (the force's arm
+#: is below ~1.5 D0); Cx: peak over steady force; n: t_fill V / D0; the opening ratios: a
+#: normalised drag or projected area during the opening (overshoot included).
+PHYSICAL_RANGES: dict[str, tuple[float, float, bool]] = {
+    "c_t": (0.0, 3.0, True),
+    "cd0": (0.0, 3.0, True),
+    "c_n": (-2.0, 2.0, False),
+    "c_m": (-3.0, 3.0, False),
+    "cx": (0.0, 10.0, True),
+    "fill_constant": (0.0, 50.0, True),
+    "drag_area_ratio": (0.0, 5.0, False),
+    "projected_area_ratio": (0.0, 5.0, False),
+}
+
+
+def _range_text(name: str) -> str:
+    lo, hi, lo_open = PHYSICAL_RANGES[name]
+    return f"{lo:g} {'<' if lo_open else '<='} {name} <= {hi:g}"
+
+
+def out_of_physical_range(name: str, values: NDArray) -> tuple[NDArray, str]:
+    """Mask of the finite values of ``name`` outside :data:`PHYSICAL_RANGES`, and the rule.
+
+    Non-finite values are not flagged here (missing values have their own rules).
+    """
+    lo, hi, lo_open = PHYSICAL_RANGES[name]
+    v = np.asarray(values, dtype=float)
+    with np.errstate(invalid="ignore"):
+        bad = np.isfinite(v) & (((v <= lo) if lo_open else (v < lo)) | (v > hi))
+    return bad, _range_text(name)
+
+
+def check_physical(values: NDArray, name: str, where: str, error: type[ParafsiError], *,
+                   column: str | None = None) -> NDArray:
+    """Raise unless every value of ``name`` lies in its physical range (names the row)."""
+    bad, rule = out_of_physical_range(name, values)
+    if bad.any():
+        row = int(np.flatnonzero(bad.ravel())[0])
+        raise error(f"{where}: column {column or name!r} must satisfy {rule} (physical "
+                    f"range, docs/formats.md); row {row} holds {values.ravel()[row]!r}.")
+    return values
 
 
 def check_columns(frame: pd.DataFrame, required: Sequence[str], where: str,

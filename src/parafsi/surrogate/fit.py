@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 from .._exceptions import ParameterError
 from .._validation import check_choice, check_integer, check_positive
 from ._cv import cross_validate, n_splits, scores
+from ._frames import out_of_physical_range
 from .estimator import ParityGaussianProcess
 from .runs import RunSet, read_summary_dir
 from .table import AeroTable
@@ -174,6 +175,34 @@ def _one_value(runs: pd.DataFrame, column: str, unit: str) -> float:
             f"{good.min():.6g}-{good.max():.6g} {unit}); an AeroTable describes one canopy. "
             f"Fit each canopy's runs separately.")
     return float(good[0])
+
+
+#: Summary columns checked against their physical range before the fit (docs/formats.md).
+_CHECKED_COLUMNS = ("c_t", "cd0", "c_n", "c_m", "cx")
+
+
+def _physical_range_rows(runs: pd.DataFrame) -> tuple[pd.DataFrame, list[dict]]:
+    """Leave out the rows with a value outside its physical range (listed with the rule).
+
+    A value like ``c_t = 1e30`` (a missing-value sentinel, a unit slip) is not a measurement
+    to fit through: the whole run is suspect, so the whole row is left out. The fill constant
+    (t_fill V / D0 of the row) is checked with the same table.
+    """
+    reasons: dict[int, list[str]] = {}
+    checks = {c: runs[c].to_numpy(dtype=float) for c in _CHECKED_COLUMNS if c in runs}
+    checks["fill_constant"] = (runs["fill_time_s"] * runs["speed_m_s"]
+                               / runs["nominal_diameter_m"]).to_numpy(dtype=float)
+    for name, values in checks.items():
+        bad, rule = out_of_physical_range(name, values)
+        label = name if name != "fill_constant" else "fill constant fill_time_s V / D0"
+        for i in np.flatnonzero(bad):
+            reasons.setdefault(int(i), []).append(f"{label} = {values[i]:.6g} outside the "
+                                                  f"physical range {rule}")
+    dropped = [{"case_id": runs["case_id"].iloc[i], "status": "out_of_range",
+                "reason": "; ".join(r)} for i, r in sorted(reasons.items())]
+    keep = np.ones(len(runs), dtype=bool)
+    keep[list(reasons)] = False
+    return runs[keep].reset_index(drop=True), dropped
 
 
 def _static_data(runs: pd.DataFrame, left_out: list[dict]) -> dict[str, pd.DataFrame]:
@@ -423,6 +452,8 @@ def fit_aero_table(run_set: RunSet, settings: FitSettings | None = None, *,
     excluded = [{"case_id": r.case_id, "status": r.status,
                  "reason": f"status {r.status}" + (f": {r.reason}" if r.reason else "")}
                 for r in summary[summary["status"] != "normal"].itertuples(index=False)]
+    normal, out_of_range = _physical_range_rows(normal)
+    excluded.extend(out_of_range)
     if len(normal) < settings.min_runs:
         raise ParameterError(
             f"fit: {len(normal)} run(s) with status normal in "

@@ -61,6 +61,7 @@ from ._frames import (
     check_columns,
     check_float_column,
     check_grid,
+    check_physical,
     check_range,
 )
 from ._interp import pchip_rows
@@ -253,6 +254,8 @@ class AeroTable:
             check_positive(where, "reference_area_m2", self.reference_area_m2, unit="m2")
             check_positive(where, "reference_length_m", self.reference_length_m, unit="m")
             check_positive(where, "fill_constant", self.fill_constant)
+            check_physical(np.array([float(self.fill_constant)]), "fill_constant", where,
+                           ParameterError)
             check_nonnegative(where, "fill_constant_sigma", self.fill_constant_sigma)
             check_choice(where, "moment_point", self.moment_point, MOMENT_POINTS)
         except ParameterError as err:
@@ -301,7 +304,8 @@ class AeroTable:
                         f"{len(frame)} found, or out of order).")
         values: dict[str, NDArray] = {}
         for name, parity in STATIC_COEFFICIENTS.items():
-            v = check_float_column(frame, name, where, error).reshape(n_a, n_q)
+            v = check_physical(check_float_column(frame, name, where, error), name, where,
+                               error).reshape(n_a, n_q)
             s = check_float_column(frame, f"{name}_sigma", where, error,
                                    minimum=0.0).reshape(n_a, n_q)
             if parity == "odd" and np.any(v[0] != 0.0):
@@ -348,6 +352,8 @@ class AeroTable:
                         f"from 0 to the end of the opening); got {tau.size}.")
         curves = {c: check_float_column(frame, c, where, error, minimum=0.0)
                   for c in OPENING_COLUMNS[1:]}
+        for c in ("drag_area_ratio", "projected_area_ratio"):
+            check_physical(curves[c], c, where, error)
         self._arrays.update(tau=tau, opening=curves)
         object.__setattr__(self, "opening", pd.DataFrame({"t_over_t_fill": tau, **curves}))
 
@@ -356,10 +362,8 @@ class AeroTable:
         check_columns(frame, CX_COLUMNS, where, error)
         rm = check_float_column(frame, "mass_ratio", where, error, minimum=0.0)
         check_grid(rm, "mass_ratio", where, error)
-        cx = check_float_column(frame, "cx", where, error)
-        if np.any(cx <= 0.0):
-            raise error(f"{where}: column 'cx' (peak / steady force) must be > 0; "
-                        f"got {cx.min()!r}.")
+        cx = check_physical(check_float_column(frame, "cx", where, error), "cx", where,
+                            error)
         cx_sigma = check_float_column(frame, "cx_sigma", where, error, minimum=0.0)
         flagged = check_bool_column(frame, "extrapolated", where, error)
         rng = check_range(self.mass_ratio_range, "mass_ratio", rm, where, error)

@@ -1,0 +1,1 @@
+"""Hostile-input probes: each reproduces a reported failure so it stays fixed."""
