@@ -50,11 +50,13 @@ FILL_CONSTANT = 2.3
 def write_summary_dir(root: Path, *, alphas_deg, speeds_m_s=(28.6,), mass_kg=None,
                       noise: float = 0.005, seed: int = 1, source: str = "embedded",
                       bad_runs: int = 0, use_q_law: bool = False,
-                      end_t_over_t_fill: float = 2.5) -> pd.DataFrame:
+                      end_t_over_t_fill: float = 2.5, fill_constant: float = FILL_CONSTANT,
+                      prefix: str = "syn") -> pd.DataFrame:
     """Write ``root/summary.csv`` and ``root/<case_id>/history.csv``; return the summary.
 
     One run per (alpha, speed) pair; ``mass_kg`` None means infinite mass (R_m = 0). The
-    first ``bad_runs`` runs get status ``error``.
+    first ``bad_runs`` runs get status ``error``; ``fill_constant`` is the mean n of the runs
+    (2 % scatter) and ``prefix`` starts the case ids.
     """
     rng = np.random.default_rng(seed)
     rows = []
@@ -73,9 +75,9 @@ def write_summary_dir(root: Path, *, alphas_deg, speeds_m_s=(28.6,), mass_kg=Non
             axial = c_t if np.isfinite(c_t) else cd0
             rm = 0.0 if mass_kg is None else RHO * (axial * S0_M2) ** 1.5 / mass_kg
             steady = axial * q * S0_M2
-            n = FILL_CONSTANT * (1 + 0.02 * rng.normal())
+            n = fill_constant * (1 + 0.02 * rng.normal())
             t_fill = n * D0_M / v
-            cid = f"syn_{k:02d}"
+            cid = f"{prefix}_{k:02d}"
             status = "error" if k < bad_runs else "normal"
             rows.append({
                 "case_id": cid, "source": source, "status": status,

@@ -62,13 +62,28 @@ def run(args: argparse.Namespace) -> int:
     for name, sc in rep["cv_scores"].items():
         if sc is None:
             print(f"  cv {name:<21} too few runs")
-        else:
-            cover = "" if sc["coverage_1sigma"] is None else \
-                f", inside 1-sigma {sc['coverage_1sigma']:.0%}"
-            print(f"  cv {name:<21} {sc['scheme']}: rmse {sc['rmse']:.3g}, "
-                  f"max {sc['max_abs']:.3g}{cover}")
-    print(f"fill constant n = {table.fill_constant:.4g} +- {table.fill_constant_sigma:.2g}; "
-          f"Cx(R_m={table.mass_ratio_range[0]:.3g}) = "
+            continue
+        cover = ""
+        if sc.get("coverage_1sigma") is not None and "band_1sigma" in sc:
+            b1, b2 = sc["band_1sigma"], sc["band_2sigma"]
+            cover = (f", inside 1-sigma {sc['coverage_1sigma']:.0%} (90% band "
+                     f"{b1[0]:.0%}-{b1[1]:.0%}), 2-sigma {sc['coverage_2sigma']:.0%} "
+                     f"(band {b2[0]:.0%}-{b2[1]:.0%})")
+            if sc["calibration_rule"] != "none":
+                cover += (f"; sigma x {sc['calibration_factor']:.3g} ({sc['calibration_rule']}"
+                          f", raw 1-sigma {sc['coverage_1sigma_raw']:.0%})")
+        print(f"  cv {name:<21} {sc['scheme']}: rmse {sc['rmse']:.3g}, "
+              f"max {sc['max_abs']:.3g}{cover}")
+    for name, items in rep.get("dropped_inputs", {}).items():
+        for d in items:
+            print(f"  {name}: {d['input']} dropped from its kernel ({d['reason']})")
+    cx_frame = table.opening_cx
+    rm = cx_frame["mass_ratio"].to_numpy()
+    picks = sorted({0, rm.size // 2, rm.size - 1})
+    parts = [f"{cx_frame['fill_constant'].iloc[i]:.4g} +- "
+             f"{cx_frame['fill_constant_sigma'].iloc[i]:.2g} at R_m {rm[i]:.3g}" for i in picks]
+    print(f"fill constant n(R_m) = {'; '.join(parts)}")
+    print(f"Cx(R_m={table.mass_ratio_range[0]:.3g}) = "
           f"{float(table.cx(table.mass_ratio_range[0], warn=False)):.4g}")
     bad = [k for k, v in rep["physics_checks"].items() if v is False]
     if bad:

@@ -150,6 +150,7 @@ def run(args: argparse.Namespace) -> int:
     )
     from ..dynamics.decision import CircleArea, decide_release, read_landing_area
     from ..dynamics.montecarlo import MonteCarloSettings, Uncertainty, monte_carlo
+    from ..dynamics.table_uncertainty import table_uncertainties, uncertainty_lines
     from ..surrogate import AeroTable
     from ._progress import progress_bar
 
@@ -183,13 +184,15 @@ def run(args: argparse.Namespace) -> int:
         lat, lon, radius = args.area_circle
         area = CircleArea.from_geodetic(lat, lon, radius, frame)
     decision = decide_release(pred, area, threshold=d.go_threshold) if area else None
+    entered = table_uncertainties(table, system, Uncertainty.from_case(cfg),
+                                  atmosphere=atmosphere)
     imp = result.impact
     out = Path(args.output)
     doc = prediction_document(
         case_id=cfg.case_id, model=model, release=release, result=result, prediction=pred,
         settings=mc, decision=decision, area=area,
         inputs={"case": str(args.case), "table": str(args.table), "wind": str(args.wind),
-                "table_source": table.source})
+                "table_source": table.source, "table_uncertainties": entered})
     atomic_write_json(out / "prediction.json", doc)
     _plot(out / "prediction.png", result, pred, area, decision)
     print(f"impact (nominal, {model}): {imp.latitude_deg:.7f}, {imp.longitude_deg:.7f}  "
@@ -199,6 +202,9 @@ def run(args: argparse.Namespace) -> int:
           f"radius {pred.radius_m:.1f} m with probability {pred.probability:.0%} "
           f"({pred.n_samples} samples, seed {mc.seed}"
           + (f", {pred.n_failed} failed" if pred.n_failed else "") + ")")
+    print("table uncertainties in the circle (1-sigma as drawn per sample):")
+    for line in uncertainty_lines(entered):
+        print(line)
     if decision is None:
         print("decision: no landing area given (--area or --area-circle)")
     else:

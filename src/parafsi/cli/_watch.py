@@ -198,6 +198,25 @@ def _summary_text(s: Any, predictor: Any) -> str:
     return "\n".join(lines)
 
 
+def _state_table_uncertainties(predictor: Any, cfg: Any, table: Any) -> None:
+    """Say on stderr which table uncertainties enter the predicted circle, and their size."""
+    from ..dynamics import DescentSystem
+    from ..dynamics.montecarlo import Uncertainty
+    from ..dynamics.table_uncertainty import table_uncertainties, uncertainty_lines
+
+    system = getattr(predictor, "system", None) or DescentSystem.from_case(cfg)
+    unc = getattr(predictor, "uncertainty", None) or Uncertainty.from_case(cfg)
+    entries = table_uncertainties(table, system, unc,
+                                  atmosphere=getattr(predictor, "atmosphere", None))
+    if getattr(predictor, "name", "") != "montecarlo":
+        # the analytic predictor uses only C_T's sigma (first-order fall-time spread)
+        entries = [e for e in entries if e["name"] == "C_T"]
+    print(f"watch: table uncertainties in the circle ({getattr(predictor, 'name', '?')} "
+          f"predictor, 1-sigma as drawn):", file=sys.stderr)
+    for line in uncertainty_lines(entries):
+        print(line, file=sys.stderr)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``parafsi watch``."""
     from ..config import load_sweep
@@ -210,6 +229,8 @@ def run(args: argparse.Namespace) -> int:
     table = AeroTable.read(args.table)
     area = _area(args)
     predictor = PREDICTORS[args.predictor](cfg, table, args, area)
+    if not getattr(args, "quiet", False):
+        _state_table_uncertainties(predictor, cfg, table)
     settings = _settings(args, cfg)
     out = Path(args.out)
     stop = threading.Event()

@@ -19,12 +19,28 @@ from .aero import AeroData
 _N_SAMPLE = 361
 
 
-def from_aero_table(table: Any) -> AeroData:
+def descent_mass_ratio(table: Any, payload_mass_kg: float, density_kg_m3: float) -> float:
+    """R_m = rho (C_D S0)^1.5 / m of a descent under ``table`` [-].
+
+    C_D S0 is the table's steady axial drag area C_T(0) S0 (at the lowest tabulated dynamic
+    pressure for a q-dependent table), the definition the post-processor uses for the runs
+    (summary column ``mass_ratio``).
+    """
+    q = None
+    if table.has_dynamic_pressure_axis:
+        q = float(table.static["dynamic_pressure_pa"].min())
+    cds = float(table.c_t(0.0, q, warn=False)) * float(table.reference_area_m2)
+    return float(density_kg_m3) * cds**1.5 / float(payload_mass_kg)
+
+
+def from_aero_table(table: Any, mass_ratio: float | None = None) -> AeroData:
     """Convert a :class:`parafsi.surrogate.AeroTable` to the kernels' AeroData.
 
-    ``includes_munk_moment`` is read from the provenance key of that name when present; by
-    default tables of FSI/solver runs (source embedded, lsdyna, mixed) contain it and
-    synthetic tables do not.
+    ``mass_ratio`` [-] selects the opening curves and the fill constant (with its 1-sigma)
+    of a table that tabulates them against the mass ratio; None takes the table's summary
+    (mean over its mass-ratio nodes). ``includes_munk_moment`` is read from the provenance
+    key of that name when present; by default tables of FSI/solver runs (source embedded,
+    lsdyna, mixed) contain it and synthetic tables do not.
     """
     alpha = np.linspace(0.0, math.pi, _N_SAMPLE)
     static = table.static
@@ -40,18 +56,25 @@ def from_aero_table(table: Any) -> AeroData:
         else:
             cols[name] = np.stack([np.asarray(fn(alpha, np.full_like(alpha, q), warn=False),
                                               float) for q in qs])
-    op = table.opening
-    tau = op["t_over_t_fill"].to_numpy(float)
+    tau = np.unique(table.opening["t_over_t_fill"].to_numpy(float))
+
+    def curve(name: str) -> np.ndarray:
+        return np.asarray(table.opening_curve(name, mass_ratio, warn=False), float)
+
+    if mass_ratio is None:
+        n, n_sigma = float(table.fill_constant), float(table.fill_constant_sigma)
+    else:
+        n = float(table.fill_constant_at(mass_ratio, warn=False))
+        n_sigma = float(table.fill_constant_sigma_at(mass_ratio, warn=False))
     cx = table.opening_cx
     prov = dict(table.provenance)
     munk = bool(prov.get("includes_munk_moment", prov.get("source") != "synthetic"))
     return AeroData.from_arrays(
         alpha_rad=alpha, dynamic_pressure_pa=qs, t_over_t_fill=tau,
-        drag_area_ratio=op["drag_area_ratio"].to_numpy(float),
-        drag_area_ratio_sigma=op["drag_area_ratio_sigma"].to_numpy(float),
-        projected_area_ratio=op["projected_area_ratio"].to_numpy(float),
-        fill_constant=float(table.fill_constant),
-        fill_constant_sigma=float(table.fill_constant_sigma),
+        drag_area_ratio=curve("drag_area_ratio"),
+        drag_area_ratio_sigma=curve("drag_area_ratio_sigma"),
+        projected_area_ratio=curve("projected_area_ratio"),
+        fill_constant=n, fill_constant_sigma=n_sigma, mass_ratio=mass_ratio,
         reference_area_m2=float(table.reference_area_m2),
         reference_length_m=float(table.reference_length_m),
         includes_munk_moment=munk,

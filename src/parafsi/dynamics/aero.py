@@ -82,6 +82,9 @@ class AeroData:
         Mass ratio, opening-load factor C_x and its 1-sigma (reporting only).
     source : str
         Where the data came from.
+    mass_ratio : float or None, default: None
+        Mass ratio R_m [-] at which the opening curves and the fill constant were taken from
+        a table that tabulates them against it (None: the source has one set for all).
     """
 
     static: NDArray[np.float64]
@@ -95,6 +98,7 @@ class AeroData:
     includes_munk_moment: bool = True
     cx: NDArray[np.float64] = field(default_factory=lambda: np.zeros((3, 0)))
     source: str = ""
+    mass_ratio: float | None = None
 
     def __post_init__(self) -> None:
         if self.static.ndim != 3 or self.static.shape[1:] != (6, N_ALPHA):
@@ -131,7 +135,7 @@ class AeroData:
                     fill_constant_sigma: float = 0.0,
                     dynamic_pressure_pa: ArrayLike | None = None,
                     includes_munk_moment: bool = True, cx: ArrayLike | None = None,
-                    source: str = "arrays") -> AeroData:
+                    source: str = "arrays", mass_ratio: float | None = None) -> AeroData:
         """Resample tabulated coefficients onto the kernel grids.
 
         ``alpha_rad`` is 1-D (length m); the static columns are shape (m,) or, with
@@ -176,7 +180,8 @@ class AeroData:
                    fill_constant_sigma=float(fill_constant_sigma),
                    reference_area_m2=float(reference_area_m2),
                    reference_length_m=float(reference_length_m),
-                   includes_munk_moment=includes_munk_moment, cx=cx_arr, source=source)
+                   includes_munk_moment=includes_munk_moment, cx=cx_arr, source=source,
+                   mass_ratio=None if mass_ratio is None else float(mass_ratio))
 
     @classmethod
     def zero(cls, *, reference_area_m2: float = 1.0, reference_length_m: float = 1.0,
@@ -332,7 +337,7 @@ def register_aero_source(kind: type, converter: Callable[[Any], AeroData]) -> No
     _SOURCES[kind] = converter
 
 
-def as_aero_data(source: Any) -> AeroData:
+def as_aero_data(source: Any, mass_ratio: float | None = None) -> AeroData:
     """Convert an AeroTable, an :class:`AnalyticAero` or an :class:`AeroData` to AeroData.
 
     Parameters
@@ -340,6 +345,9 @@ def as_aero_data(source: Any) -> AeroData:
     source : AeroTable, AnalyticAero, AeroData or a registered type
         The canopy aerodynamics; an AeroData is returned as is, other types go through
         their converter (:func:`register_aero_source`).
+    mass_ratio : float or None, default: None
+        Mass ratio R_m [-] of the descent: an AeroTable's opening curves and fill constant
+        are taken there (other sources have one set for every mass ratio).
 
     Raises
     ------
@@ -353,7 +361,7 @@ def as_aero_data(source: Any) -> AeroData:
 
     conv = _table_adapter.converter_for(source)
     if conv is not None:
-        return conv(source)
+        return conv(source, mass_ratio)
     raise ParameterError(
         f"Unknown aerodynamic source {type(source).__name__!r}: expected a "
         "parafsi.surrogate.AeroTable, an AnalyticAero or an AeroData.")

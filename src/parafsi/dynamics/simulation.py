@@ -76,6 +76,7 @@ __all__ = [
     "KernelInputs",
     "SolverSettings",
     "build_inputs",
+    "descent_mass_ratio",
     "initial_state",
     "predict_impact",
     "system_energy",
@@ -150,6 +151,9 @@ class KernelInputs:
     turb : ndarray, shape (3, n_grid)
         Wind perturbation (north, east, down) on the grid of step ``par[P_TURB_DH]`` from
         the ground [m/s] (one sample of a :class:`~parafsi.dynamics.wind.PerturbationField`).
+    fill_constant_origin : str, default: ""
+        Where ``par[P_FILL_N]`` came from: the table at the descent's mass ratio, the
+        source's single value, or the case file's explicit override.
     """
 
     kind: int
@@ -158,6 +162,7 @@ class KernelInputs:
     wind_h: NDArray[np.float64]
     wind_ne: NDArray[np.float64]
     turb: NDArray[np.float64]
+    fill_constant_origin: str = ""
 
     def deriv(self, stage: int, t: float, y: NDArray, par: NDArray | None = None
               ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -201,9 +206,9 @@ def build_inputs(system: DescentSystem, aero: Any, *, wind: WindProfile | None =
     KernelInputs
     """
     check_choice("build_inputs", "model", model, MODELS)
-    data = as_aero_data(aero)
     wind = WindProfile.calm() if wind is None else wind
     atmosphere = Atmosphere() if atmosphere is None else atmosphere
+    data = as_aero_data(aero, descent_mass_ratio(system, aero, atmosphere))
     cp, pp = system.canopy, system.payload
     if abs(data.reference_area_m2 / cp.reference_area_m2 - 1.0) > _S0_MISMATCH:
         warnings.warn(
@@ -238,6 +243,14 @@ def build_inputs(system: DescentSystem, aero: Any, *, wind: WindProfile | None =
     par[P_TAU_MAX] = data.tau_max
     par[P_FILL_N] = data.fill_constant if system.fill_constant is None \
         else system.fill_constant
+    if system.fill_constant is not None:
+        origin = (f"explicit override n = {system.fill_constant:.4g} (case file "
+                  f"descent.fill_constant; the table gives {data.fill_constant:.4g})")
+    elif data.mass_ratio is not None:
+        origin = (f"table at the descent's mass ratio R_m = {data.mass_ratio:.4g}: "
+                  f"n = {data.fill_constant:.4g}")
+    else:
+        origin = f"{data.source or 'aerodynamic data'}: n = {data.fill_constant:.4g}"
     par[P_MUNK] = 1.0 if data.includes_munk_moment else 0.0
     par[P_MODEL] = variant
     par[P_QGAIN] = QUATERNION_GAIN_1_S
@@ -245,7 +258,37 @@ def build_inputs(system: DescentSystem, aero: Any, *, wind: WindProfile | None =
     par[P_TURB_DH] = pert.step_m
     wind_h, wind_ne = wind.kernel_arrays()
     return KernelInputs(kind=kind, par=par, aero=data, wind_h=wind_h, wind_ne=wind_ne,
-                        turb=np.ascontiguousarray(pert.values[0]))
+                        turb=np.ascontiguousarray(pert.values[0]), fill_constant_origin=origin)
+
+
+def descent_mass_ratio(system: DescentSystem, aero: Any,
+                       atmosphere: Atmosphere | UniformAtmosphere | None = None
+                       ) -> float | None:
+    """Mass ratio R_m = rho (C_D S0)^1.5 / m of the descent, or None for a source without
+    a mass-ratio axis (AeroData, AnalyticAero).
+
+    Parameters
+    ----------
+    system : DescentSystem
+        The payload mass m [kg].
+    aero : AeroTable, AnalyticAero or AeroData
+        For an AeroTable, C_D S0 = C_T(0) S0 of the table.
+    atmosphere : Atmosphere or UniformAtmosphere, optional
+        rho is its ground density [kg/m3] (ISA sea level when omitted); over a few hundred
+        metres of descent it changes R_m by a few per cent.
+
+    Returns
+    -------
+    float or None
+    """
+    from ._table_adapter import converter_for
+    from ._table_adapter import descent_mass_ratio as table_mass_ratio
+
+    if converter_for(aero) is None:
+        return None
+    atmosphere = Atmosphere() if atmosphere is None else atmosphere
+    rho = float(atmosphere.density(0.0))
+    return table_mass_ratio(aero, system.payload.mass_kg, rho)
 
 
 def initial_state(release: Release) -> NDArray[np.float64]:

@@ -18,6 +18,7 @@ from .._exceptions import ParafsiError
 
 __all__ = [
     "CX_COLUMNS",
+    "CX_COLUMNS_V1",
     "OPENING_COLUMNS",
     "PHYSICAL_RANGES",
     "STATIC_COEFFICIENTS",
@@ -34,7 +35,10 @@ __all__ = [
 STATIC_COEFFICIENTS: dict[str, str] = {"c_t": "even", "c_n": "odd", "c_m": "odd"}
 OPENING_COLUMNS = ("t_over_t_fill", "drag_area_ratio", "drag_area_ratio_sigma",
                    "projected_area_ratio", "projected_area_ratio_sigma")
-CX_COLUMNS = ("mass_ratio", "cx", "cx_sigma", "extrapolated")
+CX_COLUMNS = ("mass_ratio", "cx", "cx_sigma", "fill_constant", "fill_constant_sigma",
+              "extrapolated")
+#: Columns of ``opening_cx.csv`` in format version 1 (one fill constant in the header).
+CX_COLUMNS_V1 = ("mass_ratio", "cx", "cx_sigma", "extrapolated")
 
 #: Physical range of every aerodynamic quantity, used both on the summary rows before a fit
 #: and when a table is read or built: name -> (low, high, low_open). ``low_open`` True means

@@ -28,8 +28,9 @@ from numpy.typing import NDArray
 
 from .._exceptions import ParameterError
 from .._validation import check_choice, check_integer, check_positive
-from ._cv import cross_validate, n_splits, scores
+from ._cv import calibration, cross_validate, n_splits, scores
 from ._frames import out_of_physical_range
+from ._population import PopulationFit
 from .estimator import ParityGaussianProcess
 from .runs import RunSet, read_summary_dir
 from .table import AeroTable
@@ -45,16 +46,23 @@ FIT_DESCRIPTION = (
     "Gaussian-process regression (scikit-learn; kernel C*RBF symmetrised in alpha + white "
     "noise, hyperparameters by maximum marginal likelihood): C_T even and fitted in log "
     "(> 0), C_N and C_m odd (0 at alpha = 0); sigma = posterior std of the mean. Opening "
-    "curves: mean and run-to-run spread of the normalised histories; fill constant: mean "
-    "and spread; Cx: positive GP in the mass ratio.")
+    "curves, fill constant and Cx: population mean and predictive run-to-run spread as "
+    "Gaussian-kernel averages in the mass ratio (bandwidth by leave-one-out). Every sigma "
+    "calibrated on cross-validation when its 1-sigma coverage misses the 90 % binomial "
+    "band.")
 SIGMA_DEFINITION = {
     "static": "posterior 1-sigma of the fitted mean coefficient (fit uncertainty), scaled "
               "up by provenance.sigma_calibration where held-out errors showed it too small; "
               "the run-to-run scatter the fit attributes to noise is provenance.noise_sigma",
-    "opening": "run-to-run spread (sample std, ddof = 1) of the normalised curves; 0 for "
-               "a single run",
-    "fill_constant": "run-to-run spread (sample std, ddof = 1); 0 for a single run",
-    "cx": "posterior 1-sigma of the fitted mean Cx (calibrated as the static outputs)",
+    "opening": "predictive run-to-run spread of the normalised curves at the mass ratio "
+               "(kernel-weighted spread x sqrt(1 + 1/n_eff)), calibrated as the static "
+               "outputs; 0 for a single run",
+    "fill_constant": "predictive run-to-run spread at the mass ratio (as the opening "
+                     "curves)",
+    "cx": "predictive run-to-run spread at the mass ratio (as the opening curves)",
+    "calibration": "when the held-out 1-sigma coverage lies outside the 90 % binomial band "
+                   "around 0.683, the sigma is multiplied by the 68.3 % quantile of the "
+                   "held-out |residual / sigma| (provenance.sigma_calibration); else 1",
 }
 
 
@@ -250,6 +258,24 @@ def _estimator(settings: FitSettings, parity: str, positive: bool, *,
                                  random_state=settings.seed)
 
 
+#: Upper bound of the GP length scales in scaled units (estimator.py) [-].
+_MAX_LENGTH_SCALE = 1e3
+#: Relative distance to a bound that counts as "at the bound" [-].
+_AT_BOUND_RTOL = 1e-2
+
+
+def _length_scales_at_bounds(model: ParityGaussianProcess) -> tuple[list[int], list[int]]:
+    """Indices of the inputs whose fitted RBF length scale ends at its lower / upper bound."""
+    k1 = model.gp_.kernel_.k1
+    base = getattr(k1, "kernel", k1)          # ParityKernel wraps C * RBF
+    rbf = base.k2
+    ls = np.atleast_1d(np.asarray(rbf.length_scale, dtype=float))
+    lo, hi = (float(b) for b in np.asarray(rbf.length_scale_bounds, dtype=float).ravel()[:2])
+    lower = [j for j, v in enumerate(ls) if v <= lo * (1.0 + _AT_BOUND_RTOL)]
+    upper = [j for j, v in enumerate(ls) if v >= hi * (1.0 - _AT_BOUND_RTOL)]
+    return lower, upper
+
+
 def _fit_output(X: NDArray, y: NDArray, est: ParityGaussianProcess, settings: FitSettings,
                 tick: Callable[[], None]
                 ) -> tuple[ParityGaussianProcess, dict | None, NDArray, float]:
@@ -257,17 +283,25 @@ def _fit_output(X: NDArray, y: NDArray, est: ParityGaussianProcess, settings: Fi
     model = est.fit(X, y)
     tick()
     if len(y) >= settings.min_runs:
-        cv, cv_pred, _ = cross_validate(est, X, y, max_loo=settings.cv_max_loo,
-                                        folds=settings.cv_folds, seed=settings.seed, tick=tick)
-        # Held-out errors larger than the predicted sigma (ML-II often underestimates the
-        # scatter of a dozen runs): scale the sigma up by their RMS z-score, the
-        # cross-validation estimate of the GP variance (Bachoc 2013, Comput. Stat. Data
-        # Anal. 66). Never scaled down.
-        z = cv["z_rms"]
-        factor = max(1.0, z) if settings.calibrate_sigma and z is not None else 1.0
+        cv, cv_pred, cv_sig = cross_validate(est, X, y, max_loo=settings.cv_max_loo,
+                                             folds=settings.cv_folds, seed=settings.seed,
+                                             tick=tick)
+        cal = _calibrate(cv, (y - cv_pred) / cv_sig, settings)
+        factor = cal["factor"]
     else:
         cv, cv_pred, factor = None, np.full(len(y), np.nan), 1.0
     return model, cv, cv_pred, factor
+
+
+def _calibrate(cv: dict, z: NDArray, settings: FitSettings, *,
+               groups: NDArray | None = None) -> dict:
+    """Apply the calibration rule (:func:`._cv.calibration`) and record it in ``cv``."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cal = calibration(z, enabled=settings.calibrate_sigma, groups=groups)
+    cv.update({k: v for k, v in cal.items() if k != "n"})
+    cv["calibration_factor"] = cal.pop("factor")
+    cv["calibration_rule"] = cal.pop("rule")
+    return {"factor": cv["calibration_factor"], **cal}
 
 
 def _steady_mean(t: NDArray, y: NDArray, row: Any, fallback: float) -> float:
@@ -317,8 +351,9 @@ def _normalised(row: Any, hist: pd.DataFrame) -> tuple[NDArray, NDArray, str]:
 
 
 def _opening_curves(runs: pd.DataFrame, run_set: RunSet, settings: FitSettings,
-                    d0_m: float, left_out: list[dict]) -> dict[str, Any]:
-    """Normalised per-run opening curves, their mean and spread, and the fill constants."""
+                    d0_m: float, mass_grid: NDArray, left_out: list[dict]) -> dict[str, Any]:
+    """Normalised per-run opening curves and the fill constants, as population statistics
+    against the mass ratio (:class:`._population.PopulationFit`) on ``mass_grid``."""
     usable: dict[str, dict[str, NDArray]] = {}
     fill: dict[str, float] = {}
     basis: dict[str, str] = {}
@@ -328,6 +363,8 @@ def _opening_curves(runs: pd.DataFrame, run_set: RunSet, settings: FitSettings,
         why = None
         if not (np.isfinite(t_fill) and t_fill > 0):
             why = "no fill time (fill_time_s empty or <= 0)"
+        elif not (np.isfinite(row.mass_ratio) and row.mass_ratio >= 0):
+            why = "no mass ratio (mass_ratio empty or < 0)"
         elif cid not in run_set.histories:
             why = run_set.problems.get(cid, "no history")
         else:
@@ -364,33 +401,53 @@ def _opening_curves(runs: pd.DataFrame, run_set: RunSet, settings: FitSettings,
                                   "drag_area_ratio": np.interp(grid, c["tau"], c["dar"]),
                                   "projected_area_ratio": np.interp(grid, c["tau"], c["par"])})
                for cid, c in usable.items()}
+    rm_of = dict(zip(runs["case_id"], runs["mass_ratio"].to_numpy(dtype=float), strict=True))
+    rm = np.array([rm_of[cid] for cid in per_run])
     result: dict[str, Any] = {"grid": grid, "per_run": per_run, "fill": fill, "cv": {},
-                              "clipped": {}, "basis": basis}
-    n = len(per_run)
+                              "clipped": {}, "basis": basis, "bandwidth": {},
+                              "mass_ratio": {cid: float(rm_of[cid]) for cid in per_run}}
+    ids = np.array(list(per_run))
     for col in ("drag_area_ratio", "projected_area_ratio"):
         stack = np.vstack([f[col].to_numpy() for f in per_run.values()])
-        mean = stack.mean(axis=0)
+        pop = PopulationFit(rm, stack)
+        mean, sigma = pop.predict(mass_grid)           # (n_m, n_t)
+        result["bandwidth"][col] = pop.bandwidth
         result["clipped"][col] = int(np.count_nonzero(mean < 0.0))
-        result[col] = np.maximum(mean, 0.0)
-        result[f"{col}_sigma"] = stack.std(axis=0, ddof=1) if n > 1 else np.zeros_like(mean)
-        if n >= 2:
-            # Leave one run out: predict its curve by the mean of the others.
-            loo = (stack.sum(axis=0)[None, :] - stack) / (n - 1)
-            resid = (loo - stack).ravel()
-            result["cv"][col] = scores("loo-runs", resid, None)
+        factor = 1.0
+        if len(per_run) >= 2:
+            # Leave one run out: predict its curve from the runs at its mass ratio.
+            loo, loo_sigma = pop.loo()
+            cv = scores("loo-runs", (loo - stack).ravel(), None)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                z = np.where(loo_sigma > 0, (stack - loo) / loo_sigma, np.nan)
+            factor = _calibrate(cv, z, settings,
+                                groups=np.repeat(ids, stack.shape[1]))["factor"]
+            result["cv"][col] = cv
+        result[col] = np.maximum(mean, 0.0).T                 # (n_t, n_m)
+        result[f"{col}_sigma"] = (sigma * factor).T
+        result.setdefault("calibration", {})[col] = factor
     nvals = np.array(list(fill.values()))
-    result["fill_constant"] = float(nvals.mean())
-    result["fill_constant_sigma"] = float(nvals.std(ddof=1)) if nvals.size > 1 else 0.0
+    pop = PopulationFit(rm, nvals)
+    n_mean, n_sigma = pop.predict(mass_grid)
+    result["bandwidth"]["fill_constant"] = pop.bandwidth
+    factor = 1.0
     if nvals.size >= 2:
-        loo = (nvals.sum() - nvals) / (nvals.size - 1)
-        result["cv"]["fill_constant"] = scores("loo", loo - nvals,
-                                               np.full(nvals.size,
-                                                       result["fill_constant_sigma"]))
+        loo, loo_sigma = pop.loo()
+        cv = scores("loo", loo - nvals, loo_sigma)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            factor = _calibrate(cv, (nvals - loo) / loo_sigma, settings)["factor"]
+        result["cv"]["fill_constant"] = cv
+    result["calibration"]["fill_constant"] = factor
+    result["fill_constant"] = n_mean
+    result["fill_constant_sigma"] = n_sigma * factor
+    result["fill_observed"] = nvals
+    result["fill_mass_ratio"] = rm
     return result
 
 
-def _cx_fit(runs: pd.DataFrame, settings: FitSettings, left_out: list[dict],
-            tick: Callable[[], None]) -> dict[str, Any]:
+def _cx_fit(runs: pd.DataFrame, settings: FitSettings, mass_grid: NDArray,
+            left_out: list[dict]) -> dict[str, Any]:
+    """Cx = peak / steady force against the mass ratio, as population statistics."""
     rm = runs["mass_ratio"].to_numpy(dtype=float)
     cx = runs["cx"].to_numpy(dtype=float)
     ok = np.isfinite(rm) & (rm >= 0) & np.isfinite(cx) & (cx > 0)
@@ -400,27 +457,18 @@ def _cx_fit(runs: pd.DataFrame, settings: FitSettings, left_out: list[dict],
     if rm.size == 0:
         raise ParameterError("fit: no normal run has cx (peak / steady force) and a mass "
                              "ratio; the opening-load factor cannot be fitted.")
-    lo, hi = float(rm.min()), float(rm.max())
-    grid = np.linspace(lo, hi, settings.n_mass_ratio) if hi > lo else np.array([lo])
-    out: dict[str, Any] = {"grid": grid, "range": (lo, hi), "ids": ids, "mass_ratio": rm,
-                           "observed": cx}
-    if rm.size >= settings.min_runs:
-        model, cv, cv_pred, factor = _fit_output(rm[:, None], cx,
-                                                 _estimator(settings, "none", True,
-                                                            min_length_scale=CX_MIN_LENGTH_SCALE),
-                                                 settings, tick)
-        out["cx"], out["cx_sigma"] = model.predict(grid[:, None], return_std=True)
-        out["cx_sigma"] = out["cx_sigma"] * factor
-        out["calibration"] = factor
-        out["fitted"] = model.predict(rm[:, None])
-        out.update(model=model, cv=cv, cv_pred=cv_pred, noise=model.noise_std_,
-                   warnings=model.fit_warnings_)
-    else:
-        # Too few runs for a GP: the mean, with the spread as its sigma.
-        out["cx"] = np.full(grid.size, cx.mean())
-        out["cx_sigma"] = np.full(grid.size, cx.std(ddof=1) if cx.size > 1 else 0.0)
-        out.update(fitted=np.full(cx.size, cx.mean()), model=None, cv=None, calibration=1.0,
-                   cv_pred=np.full(cx.size, np.nan), noise=None, warnings=[])
+    out: dict[str, Any] = {"ids": ids, "mass_ratio": rm, "observed": cx}
+    pop = PopulationFit(rm, cx)
+    mean, sigma = pop.predict(mass_grid)
+    factor, cv, cv_pred = 1.0, None, np.full(cx.size, np.nan)
+    if rm.size >= 2:
+        cv_pred, cv_sig = pop.loo()
+        cv = scores("loo", cv_pred - cx, cv_sig)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            factor = _calibrate(cv, (cx - cv_pred) / cv_sig, settings)["factor"]
+    out.update(cx=mean, cx_sigma=sigma * factor, calibration=factor,
+               fitted=pop.predict(rm)[0], model=None, cv=cv, cv_pred=cv_pred,
+               noise=None, warnings=[], bandwidth=pop.bandwidth)
     return out
 
 
@@ -476,7 +524,7 @@ def fit_aero_table(run_set: RunSet, settings: FitSettings | None = None, *,
 
     n_static = sum(1 + n_splits(len(f), settings.cv_max_loo, settings.cv_folds)
                    for f in data.values())
-    total = n_static + 1 + n_splits(len(normal), settings.cv_max_loo, settings.cv_folds)
+    total = n_static
     done = 0
 
     def tick() -> None:
@@ -506,14 +554,40 @@ def fit_aero_table(run_set: RunSet, settings: FitSettings | None = None, *,
     fit_warnings: dict[str, list[str]] = {}
     calibration: dict[str, float] = {}
     static_runs = []
+    kernel_inputs: dict[str, list[str]] = {}
+    dropped: dict[str, list[dict]] = {}
+    at_lower: dict[str, list[dict]] = {}
     for name, (parity, positive) in STATIC_OUTPUTS.items():
         frame = data[name]
-        X = frame[features].to_numpy(dtype=float)
         y = frame["value"].to_numpy(dtype=float)
+        keep = list(range(len(features)))
+        dropped[name], at_lower[name] = [], []
+        while True:
+            X = frame[features].to_numpy(dtype=float)[:, keep]
+            model = _estimator(settings, parity, positive).fit(X, y)
+            lower, upper = _length_scales_at_bounds(model)
+            # An input whose length scale ends at the upper bound does not change the output
+            # over the sampled range: drop it from this output's kernel and refit (never the
+            # angle of attack, the parity input).
+            gone = [j for j in upper if j != 0]
+            if not gone:
+                break
+            for j in gone:
+                dropped[name].append({"input": features[keep[j]], "reason": (
+                    f"length scale at its upper bound ({_MAX_LENGTH_SCALE:g} x the input's "
+                    f"spread): {name} does not vary with {features[keep[j]]} over the "
+                    f"sampled range")})
+            keep = [k for j, k in enumerate(keep) if j not in gone]
+        for j in lower:
+            at_lower[name].append({"input": features[keep[j]], "reason": (
+                "length scale at the smoothness prior's lower bound (min_length_scale = 0.3 "
+                "x the input's spread, kept: a shorter one falls back to the mean between "
+                "sampled angles, docs/surrogate.md)")})
+        kernel_inputs[name] = [features[k] for k in keep]
         model, cv, cv_pred, factor = _fit_output(X, y, _estimator(settings, parity, positive),
                                                  settings, tick)
         calibration[name] = factor
-        mean, sigma = model.predict(X_grid, return_std=True)
+        mean, sigma = model.predict(X_grid[:, keep], return_std=True)
         sigma = sigma * factor
         if parity == "odd":
             mean.reshape(shape)[0] = 0.0          # exact 0 at alpha 0 (odd)
@@ -533,14 +607,27 @@ def fit_aero_table(run_set: RunSet, settings: FitSettings | None = None, *,
         else:
             noise[name] = model.noise_std_
         fit_warnings[name] = model.fit_warnings_
-    opening = _opening_curves(normal, run_set, settings, d0_m, left_out)
-    cx = _cx_fit(normal, settings, left_out, tick)
+    rm_all = normal["mass_ratio"].to_numpy(dtype=float)
+    rm_all = rm_all[np.isfinite(rm_all) & (rm_all >= 0)]
+    if rm_all.size == 0:
+        raise ParameterError("fit: no normal run has a mass ratio (summary column "
+                             "mass_ratio, 0 for infinite mass); the opening model cannot be "
+                             "fitted.")
+    rm_lo, rm_hi = float(rm_all.min()), float(rm_all.max())
+    mass_grid = (np.linspace(rm_lo, rm_hi, settings.n_mass_ratio) if rm_hi > rm_lo
+                 else np.array([rm_lo]))
+    opening = _opening_curves(normal, run_set, settings, d0_m, mass_grid, left_out)
+    cx = _cx_fit(normal, settings, mass_grid, left_out)
     models["cx"] = cx["model"]
     cv_scores["cx"] = cx["cv"]
-    noise["cx_log"] = cx["noise"]
     fit_warnings["cx"] = cx["warnings"]
     calibration["cx"] = cx["calibration"]
+    calibration.update(opening["calibration"])
     cv_scores.update(opening["cv"])
+    single = mass_grid.size == 1
+    curves = {k: (opening[k][:, 0] if single else opening[k])
+              for k in ("drag_area_ratio", "drag_area_ratio_sigma", "projected_area_ratio",
+                        "projected_area_ratio_sigma")}
     if progress is not None:
         progress(total, total)
 
@@ -553,14 +640,18 @@ def fit_aero_table(run_set: RunSet, settings: FitSettings | None = None, *,
         "fit_description": FIT_DESCRIPTION,
         "cv_scores": cv_scores, "noise_sigma": noise, "sigma_definition": SIGMA_DEFINITION,
         "sigma_calibration": calibration,
-        "inputs": features, "n_runs": {"summary": len(summary), "normal": len(normal),
+        "inputs": features, "kernel_inputs": kernel_inputs, "dropped_inputs": dropped,
+        "length_scale_at_lower_bound": at_lower,
+        "n_runs": {"summary": len(summary), "normal": len(normal),
                                        **{k: len(v) for k, v in data.items()},
                                        "opening": len(opening["per_run"]),
                                        "cx": len(cx["ids"])},
         "excluded": excluded, "left_out": left_out,
         "sampled": {"alpha_rad": [a_lo, a_hi], "dynamic_pressure_pa": [q_lo, q_hi],
-                    "mass_ratio": list(cx["range"])},
+                    "mass_ratio": [rm_lo, rm_hi]},
         "fill_constants": opening["fill"], "opening_basis": opening["basis"],
+        "run_mass_ratios": opening["mass_ratio"],
+        "mass_ratio_bandwidth": {**opening["bandwidth"], "cx": cx["bandwidth"]},
         "settings": asdict(settings),
     }
     table = AeroTable.from_arrays(
@@ -568,14 +659,11 @@ def fit_aero_table(run_set: RunSet, settings: FitSettings | None = None, *,
         alpha_range_rad=(0.0, a_hi),
         dynamic_pressure_range_pa=(q_lo, q_hi) if use_q else None,
         **grid_values, reference_area_m2=s0_m2, reference_length_m=d0_m,
-        t_over_t_fill=opening["grid"], drag_area_ratio=opening["drag_area_ratio"],
-        drag_area_ratio_sigma=opening["drag_area_ratio_sigma"],
-        projected_area_ratio=opening["projected_area_ratio"],
-        projected_area_ratio_sigma=opening["projected_area_ratio_sigma"],
+        t_over_t_fill=opening["grid"], **curves,
         fill_constant=opening["fill_constant"],
         fill_constant_sigma=opening["fill_constant_sigma"],
-        mass_ratio=cx["grid"], cx=cx["cx"], cx_sigma=cx["cx_sigma"],
-        mass_ratio_range=cx["range"], provenance=provenance)
+        mass_ratio=mass_grid, cx=cx["cx"], cx_sigma=cx["cx_sigma"],
+        mass_ratio_range=(rm_lo, rm_hi), provenance=provenance)
     static_frame = pd.concat(static_runs, ignore_index=True)
     cx_runs = pd.DataFrame({"case_id": cx["ids"], "mass_ratio": cx["mass_ratio"],
                             "observed": cx["observed"], "fitted": cx["fitted"],
@@ -613,13 +701,19 @@ def _report(table: AeroTable, static_runs: pd.DataFrame, cx_runs: pd.DataFrame,
     return {"format": "parafsi-fit-report", "format_version": 1,
             "source": prov["source"], "fit_method": prov["fit_method"],
             "fit_description": prov["fit_description"],
-            "inputs": prov["inputs"], "n_runs": prov["n_runs"],
+            "inputs": prov["inputs"], "kernel_inputs": prov["kernel_inputs"],
+            "dropped_inputs": prov["dropped_inputs"],
+            "length_scale_at_lower_bound": prov["length_scale_at_lower_bound"],
+            "mass_ratio_bandwidth": prov["mass_ratio_bandwidth"],
+            "n_runs": prov["n_runs"],
             "cv_scores": prov["cv_scores"], "noise_sigma": prov["noise_sigma"],
             "sigma_calibration": prov["sigma_calibration"],
             "sigma_definition": prov["sigma_definition"], "sampled": prov["sampled"],
-            "fill_constant": {"mean": table.fill_constant,
-                              "sigma": table.fill_constant_sigma,
-                              "per_run": prov["fill_constants"]},
+            "fill_constant": {"mass_ratio": table.opening_cx["mass_ratio"].tolist(),
+                              "mean": table.opening_cx["fill_constant"].tolist(),
+                              "sigma": table.opening_cx["fill_constant_sigma"].tolist(),
+                              "per_run": prov["fill_constants"],
+                              "run_mass_ratio": prov["run_mass_ratios"]},
             "opening_basis": prov["opening_basis"],
             "excluded": prov["excluded"], "left_out": prov["left_out"],
             "physics_checks": checks, "fit_warnings": fit_warnings,

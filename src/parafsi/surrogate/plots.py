@@ -89,25 +89,28 @@ def _opening(result: FitResult, path: Path) -> Path:
     table = result.table
     frame = table.opening
     fig, axes = _figure(1, 2, (10.0, 4.2))
-    tau = frame["t_over_t_fill"].to_numpy()
+    tau = np.unique(frame["t_over_t_fill"].to_numpy())
+    rm = table.opening_cx["mass_ratio"].to_numpy()
+    shown = [float(rm[0])] if rm.size == 1 or not table.spans_mass_ratio else \
+        [float(rm[0]), float(rm[-1])]
     for ax, col, title in zip(axes[0], ("drag_area_ratio", "projected_area_ratio"),
                               ("C_D S(t) / C_D S steady", "A_p(t) / A_p steady"),
                               strict=True):
         for k, run in enumerate(result.opening_runs.values()):
             ax.plot(run["t_over_t_fill"], run[col], color="0.6", lw=0.7,
                     label="runs" if k == 0 else None)
-        mean = frame[col].to_numpy()
-        sigma = frame[f"{col}_sigma"].to_numpy()
-        ax.fill_between(tau, mean - sigma, mean + sigma, color="C0", alpha=0.3, lw=0,
-                        label="1-sigma spread")
-        ax.plot(tau, mean, color="C0", lw=2.0, label="mean (table)")
+        for j, m in enumerate(shown):
+            mean = table.opening_curve(col, m, warn=False)
+            sigma = table.opening_curve(f"{col}_sigma", m, warn=False)
+            ax.fill_between(tau, mean - sigma, mean + sigma, color=f"C{j}", alpha=0.3, lw=0,
+                            label=f"1-sigma spread, R_m {m:.3g}")
+            ax.plot(tau, mean, color=f"C{j}", lw=2.0, label=f"table, R_m {m:.3g}")
         ax.axvline(1.0, color="k", ls=":", lw=0.8)
         ax.set_xlabel("t / t_fill [-]")
         ax.set_ylabel(title)
         ax.grid(alpha=0.3)
     axes[0, 0].legend(fontsize=7, loc="lower right")
-    fig.suptitle(f"Opening model, n = {table.fill_constant:.3g} +- "
-                 f"{table.fill_constant_sigma:.2g}\n{source_label(table.source)}, "
+    fig.suptitle(f"Opening model against the mass ratio R_m\n{source_label(table.source)}, "
                  f"{len(result.opening_runs)} runs", fontsize=10)
     return _save(fig, path)
 
@@ -137,9 +140,12 @@ def _cx(result: FitResult, path: Path) -> Path:
     ids = [cid for cid in fills if cid in by_id]
     x = np.array([by_id[c] for c in ids])
     y = np.array([fills[c] for c in ids])
-    n, s = table.fill_constant, table.fill_constant_sigma
-    ax.axhspan(n - s, n + s, color="C1", alpha=0.3, label="mean +- 1-sigma")
-    ax.axhline(n, color="C1", lw=2.0)
+    n, s = frame["fill_constant"].to_numpy(), frame["fill_constant_sigma"].to_numpy()
+    if rm.size > 1:
+        ax.fill_between(rm, n - s, n + s, color="C1", alpha=0.3, lw=0, label="1-sigma")
+        ax.plot(rm, n, color="C1", lw=2.0, label="table")
+    else:
+        ax.errorbar(rm, n, yerr=s, fmt="s", color="C1", capsize=4, label="table")
     ax.plot(x, y, "ko", ms=4, label="runs")
     ax.set_xlabel("mass ratio R_m [-]")
     ax.set_ylabel("fill constant n = t_fill V / D0 [-]")

@@ -83,8 +83,17 @@ def report_text(result: FitResult) -> str:
     lines.append(f"reference: S0 {table.reference_area_m2:.6g} m2, D0 "
                  f"{table.reference_length_m:.6g} m, moments about the {table.moment_point} "
                  f"point")
-    lines.append(f"fill constant n = {table.fill_constant:.4g} +- "
-                 f"{table.fill_constant_sigma:.2g} (t_fill = n D0 / V)")
+    cxf = table.opening_cx
+    lines.append("fill constant n (t_fill = n D0 / V) against the mass ratio R_m:")
+    for r in cxf.itertuples(index=False):
+        lines.append(f"  R_m {r.mass_ratio:<10.4g} n = {r.fill_constant:.4g} +- "
+                     f"{r.fill_constant_sigma:.2g}   Cx = {r.cx:.4g} +- {r.cx_sigma:.2g}")
+    for name, items in rep.get("dropped_inputs", {}).items():
+        for d in items:
+            lines.append(f"kernel of {name}: {d['input']} dropped ({d['reason']})")
+    for name, items in rep.get("length_scale_at_lower_bound", {}).items():
+        for d in items:
+            lines.append(f"kernel of {name}: {d['input']} {d['reason']}")
     lines += ["", "Runs left out"]
     if not rep["excluded"] and not rep["left_out"]:
         lines.append("  none")
@@ -94,16 +103,25 @@ def report_text(result: FitResult) -> str:
         lines.append(f"  {d['case_id']}: {d['output']} ({d['reason']})")
     lines += ["", "Cross-validation (out-of-sample errors, output units)",
               f"  {'output':<22}{'scheme':<10}{'n':>5}{'rmse':>11}{'mae':>11}{'max':>11}"
-              f"{'cover1s':>9}"]
+              f"{'cover1s':>9}{'band1s':>12}{'cover2s':>9}{'band2s':>12}{'sigma x':>9}"]
     for name, sc in rep["cv_scores"].items():
         if sc is None:
             lines.append(f"  {name:<22}too few runs for cross-validation")
             continue
+        b1, b2 = sc.get("band_1sigma"), sc.get("band_2sigma")
+        band1 = f"{b1[0]:.2f}-{b1[1]:.2f}" if b1 else "-"
+        band2 = f"{b2[0]:.2f}-{b2[1]:.2f}" if b2 else "-"
+        factor = sc.get("calibration_factor")
         lines.append(f"  {name:<22}{sc['scheme']:<10}{sc['n']:>5}{_fmt(sc['rmse']):>11}"
                      f"{_fmt(sc['mae']):>11}{_fmt(sc['max_abs']):>11}"
-                     f"{_fmt(sc['coverage_1sigma'], '.2f'):>9}")
-    lines.append("  (cover1s: share of held-out runs inside the predictive 1-sigma; "
-                 "about 0.68 if the sigma is honest)")
+                     f"{_fmt(sc['coverage_1sigma'], '.2f'):>9}{band1:>12}"
+                     f"{_fmt(sc.get('coverage_2sigma'), '.2f'):>9}{band2:>12}"
+                     f"{_fmt(factor, '.3g'):>9}")
+    lines.append("  (cover1s/2s: share of held-out runs inside the calibrated predictive 1- and "
+                 "2-sigma, judged against the factor\n   fitted without them; band: 90 % "
+                 "binomial band around 0.683 / 0.954 for that many runs; sigma x: the\n   "
+                 "calibration factor: RMS z-score when > 1, or the 68.3 % quantile of |z| "
+                 "when the coverage misses the band)")
     lines += ["", "Fitted run-to-run scatter (noise sigma)"]
     for name, v in rep["noise_sigma"].items():
         lines.append(f"  {name:<22}{_fmt(v)}")

@@ -55,6 +55,7 @@ from .._io import atomic_open, atomic_write_json
 from .._validation import check_choice, check_nonnegative, check_positive
 from ._frames import (
     CX_COLUMNS,
+    CX_COLUMNS_V1,
     OPENING_COLUMNS,
     STATIC_COEFFICIENTS,
     check_bool_column,
@@ -70,6 +71,7 @@ __all__ = [
     "FORMAT",
     "FORMAT_VERSION",
     "HEADER_FILE",
+    "READABLE_VERSIONS",
     "SIGN_CONVENTIONS",
     "SOURCES",
     "AeroTable",
@@ -78,7 +80,10 @@ __all__ = [
 ]
 
 FORMAT = "parafsi-aerotable"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+#: Versions this parafsi reads: 1 (one opening curve and one fill constant for every mass
+#: ratio) and 2 (opening curves and fill constant per mass ratio).
+READABLE_VERSIONS = (1, 2)
 HEADER_FILE = "aero_table.json"
 FILES = {"static": "static.csv", "opening": "opening.csv", "cx": "opening_cx.csv"}
 #: Where the runs behind a table came from; ``mixed`` = both solvers.
@@ -102,13 +107,19 @@ DEFAULT_T_FILL_DEFINITION = (
     "t = 0 at line stretch; t_fill = first time the projected area reaches its steady-window "
     "mean (summary column fill_time_s); n = t_fill V / D0 with V the inflow speed (infinite "
     "mass) or the speed at line stretch (finite mass). Ratios are to the steady-window means.")
+FILL_CONSTANT_DEFINITION = (
+    "fill_constant and fill_constant_sigma here summarise the table (mean over its "
+    "mass-ratio nodes); the fill constant and its 1-sigma per mass ratio are the columns "
+    "fill_constant, fill_constant_sigma of the opening_cx table, and the descent model takes "
+    "them at its own mass ratio.")
 UNITS = {
     "alpha_rad": "rad", "dynamic_pressure_pa": "Pa",
     "c_t": "1", "c_t_sigma": "1", "c_n": "1", "c_n_sigma": "1", "c_m": "1", "c_m_sigma": "1",
     "extrapolated": "bool", "t_over_t_fill": "1", "drag_area_ratio": "1",
     "drag_area_ratio_sigma": "1", "projected_area_ratio": "1",
     "projected_area_ratio_sigma": "1", "mass_ratio": "1", "cx": "1", "cx_sigma": "1",
-    "fill_constant": "1", "reference_area_m2": "m2", "reference_length_m": "m",
+    "fill_constant": "1", "fill_constant_sigma": "1", "reference_area_m2": "m2",
+    "reference_length_m": "m",
 }
 
 
@@ -201,12 +212,16 @@ class AeroTable:
         Columns ``alpha_rad[, dynamic_pressure_pa], c_t, c_t_sigma, c_n, c_n_sigma, c_m,
         c_m_sigma, extrapolated`` on a regular grid; alpha from 0 [rad], q > 0 [Pa].
     opening : pandas.DataFrame
-        Columns ``t_over_t_fill, drag_area_ratio, drag_area_ratio_sigma,
-        projected_area_ratio, projected_area_ratio_sigma``; t/t_fill from 0 [-].
+        Columns ``t_over_t_fill[, mass_ratio], drag_area_ratio, drag_area_ratio_sigma,
+        projected_area_ratio, projected_area_ratio_sigma``; t/t_fill from 0 [-]; with a
+        ``mass_ratio`` column one curve per mass-ratio node of ``opening_cx``.
     opening_cx : pandas.DataFrame
-        Columns ``mass_ratio, cx, cx_sigma, extrapolated`` [-].
+        Columns ``mass_ratio, cx, cx_sigma, fill_constant, fill_constant_sigma,
+        extrapolated`` [-] (without the fill-constant columns, format version 1: the scalar
+        fill constant at every mass ratio).
     fill_constant, fill_constant_sigma : float
-        n in t_fill = n D0 / V and its 1-sigma [-].
+        Summary n in t_fill = n D0 / V and its 1-sigma over the mass-ratio nodes [-]; the
+        descent model uses :meth:`fill_constant_at` its own mass ratio.
     alpha_range_rad : tuple of float
         Sampled range of the total angle of attack [rad].
     dynamic_pressure_range_pa : tuple of float or None
@@ -344,36 +359,71 @@ class AeroTable:
 
     def _check_opening(self, error: type[ParafsiError], where: str) -> None:
         frame = self.opening
-        check_columns(frame, OPENING_COLUMNS, where, error)
-        tau = check_float_column(frame, "t_over_t_fill", where, error, minimum=0.0)
+        with_m = "mass_ratio" in frame.columns
+        required = (OPENING_COLUMNS[0], *(("mass_ratio",) if with_m else ()),
+                    *OPENING_COLUMNS[1:])
+        check_columns(frame, required, where, error)
+        tau_col = check_float_column(frame, "t_over_t_fill", where, error, minimum=0.0)
+        tau = np.unique(tau_col) if with_m else tau_col
         check_grid(tau, "t_over_t_fill", where, error, start=0.0)
         if tau.size < 2:
             raise error(f"{where}: the opening curves need at least 2 rows (t_over_t_fill "
                         f"from 0 to the end of the opening); got {tau.size}.")
+        if with_m:
+            m_col = check_float_column(frame, "mass_ratio", where, error, minimum=0.0)
+            m = np.unique(m_col)
+            if len(frame) != tau.size * m.size or not (
+                    np.array_equal(tau_col, np.repeat(tau, m.size))
+                    and np.array_equal(m_col, np.tile(m, tau.size))):
+                raise error(f"{where}: rows must form a regular grid sorted by t_over_t_fill "
+                            f"then mass_ratio ({tau.size} x {m.size} rows expected, "
+                            f"{len(frame)} found, or out of order).")
+        else:
+            m = None
         curves = {c: check_float_column(frame, c, where, error, minimum=0.0)
                   for c in OPENING_COLUMNS[1:]}
         for c in ("drag_area_ratio", "projected_area_ratio"):
             check_physical(curves[c], c, where, error)
-        self._arrays.update(tau=tau, opening=curves)
-        object.__setattr__(self, "opening", pd.DataFrame({"t_over_t_fill": tau, **curves}))
+        shape = (tau.size, 1 if m is None else m.size)
+        self._arrays.update(tau=tau, opening_mass_ratio=m,
+                            opening={c: v.reshape(shape) for c, v in curves.items()})
+        canonical = {"t_over_t_fill": tau_col}
+        if with_m:
+            canonical["mass_ratio"] = m_col
+        object.__setattr__(self, "opening", pd.DataFrame({**canonical, **curves}))
 
     def _check_cx(self, error: type[ParafsiError], where: str) -> None:
         frame = self.opening_cx
+        if "fill_constant" not in frame.columns and "fill_constant_sigma" not in frame.columns:
+            # format version 1: one fill constant (the header's) at every mass ratio
+            check_columns(frame, CX_COLUMNS_V1, where, error)
+            frame = frame.assign(fill_constant=float(self.fill_constant),
+                                 fill_constant_sigma=float(self.fill_constant_sigma))
         check_columns(frame, CX_COLUMNS, where, error)
         rm = check_float_column(frame, "mass_ratio", where, error, minimum=0.0)
         check_grid(rm, "mass_ratio", where, error)
         cx = check_physical(check_float_column(frame, "cx", where, error), "cx", where,
                             error)
         cx_sigma = check_float_column(frame, "cx_sigma", where, error, minimum=0.0)
+        n = check_physical(check_float_column(frame, "fill_constant", where, error),
+                           "fill_constant", where, error)
+        n_sigma = check_float_column(frame, "fill_constant_sigma", where, error, minimum=0.0)
         flagged = check_bool_column(frame, "extrapolated", where, error)
         rng = check_range(self.mass_ratio_range, "mass_ratio", rm, where, error)
         object.__setattr__(self, "mass_ratio_range", rng)
         if not np.array_equal(flagged, _outside(rm, *rng)):
             raise error(f"{where}: column 'extrapolated' must be true exactly outside the "
                         f"sampled mass_ratio range {list(rng)}.")
-        self._arrays.update(mass_ratio=rm, cx={"cx": cx, "cx_sigma": cx_sigma})
+        m_open = self._arrays.get("opening_mass_ratio")
+        if m_open is not None and not np.array_equal(m_open, rm):
+            raise error(f"{where}: the opening curves' mass_ratio nodes must be those of this "
+                        f"table ({rm.tolist()!r}); got {m_open.tolist()!r}.")
+        self._arrays.update(mass_ratio=rm, cx={"cx": cx, "cx_sigma": cx_sigma,
+                                               "fill_constant": n,
+                                               "fill_constant_sigma": n_sigma})
         object.__setattr__(self, "opening_cx", pd.DataFrame(
-            {"mass_ratio": rm, "cx": cx, "cx_sigma": cx_sigma, "extrapolated": flagged}))
+            {"mass_ratio": rm, "cx": cx, "cx_sigma": cx_sigma, "fill_constant": n,
+             "fill_constant_sigma": n_sigma, "extrapolated": flagged}))
 
     def _static_flags(self, alpha: NDArray, q: NDArray | None) -> NDArray:
         flags = _outside(np.abs(alpha), 0.0, self.alpha_range_rad[1])
@@ -387,7 +437,7 @@ class AeroTable:
         cls, *, alpha_rad: ArrayLike, c_t: ArrayLike, c_n: ArrayLike, c_m: ArrayLike,
         reference_area_m2: float, reference_length_m: float,
         t_over_t_fill: ArrayLike, drag_area_ratio: ArrayLike, projected_area_ratio: ArrayLike,
-        fill_constant: float, mass_ratio: ArrayLike, cx: ArrayLike,
+        fill_constant: float | ArrayLike, mass_ratio: ArrayLike, cx: ArrayLike,
         provenance: Mapping[str, Any],
         c_t_sigma: ArrayLike | None = None, c_n_sigma: ArrayLike | None = None,
         c_m_sigma: ArrayLike | None = None, dynamic_pressure_pa: ArrayLike | None = None,
@@ -395,7 +445,7 @@ class AeroTable:
         dynamic_pressure_range_pa: tuple[float, float] | None = None,
         drag_area_ratio_sigma: ArrayLike | None = None,
         projected_area_ratio_sigma: ArrayLike | None = None,
-        fill_constant_sigma: float = 0.0, cx_sigma: ArrayLike | None = None,
+        fill_constant_sigma: float | ArrayLike = 0.0, cx_sigma: ArrayLike | None = None,
         mass_ratio_range: tuple[float, float] | None = None,
         moment_point: str = "confluence",
         t_fill_definition: str = DEFAULT_T_FILL_DEFINITION,
@@ -412,10 +462,12 @@ class AeroTable:
             S0 [m2] and D0 [m].
         t_over_t_fill : array_like, shape (n_t,)
             Opening time grid from 0 [-].
-        drag_area_ratio, projected_area_ratio : array_like, shape (n_t,)
-            C_D S(t) / C_D S_steady and A_p(t) / A_p,steady [-].
-        fill_constant : float
-            n in t_fill = n D0 / V [-].
+        drag_area_ratio, projected_area_ratio : array_like, shape (n_t,) or (n_t, n_m)
+            C_D S(t) / C_D S_steady and A_p(t) / A_p,steady [-]; 2-D: one curve per
+            ``mass_ratio`` node.
+        fill_constant : float or array_like, shape (n_m,)
+            n in t_fill = n D0 / V [-], one value for every mass ratio or one per
+            ``mass_ratio`` node.
         mass_ratio, cx : array_like, shape (n_m,)
             Mass-ratio grid and opening-load factor Cx = peak / steady force [-].
         provenance : mapping
@@ -428,9 +480,9 @@ class AeroTable:
         alpha_range_rad, dynamic_pressure_range_pa, mass_ratio_range : tuple, optional
             Sampled ranges [rad], [Pa], [-]; default: the whole grid.
         drag_area_ratio_sigma, projected_area_ratio_sigma, cx_sigma : array_like, optional
-            1-sigma of the opening curves and of Cx [-]; default 0.
-        fill_constant_sigma : float, default: 0.0
-            1-sigma of the fill constant [-].
+            1-sigma of the opening curves (shape of the curves) and of Cx [-]; default 0.
+        fill_constant_sigma : float or array_like, default: 0.0
+            1-sigma of the fill constant (per ``mass_ratio`` node when an array) [-].
         moment_point : str, default: "confluence"
         t_fill_definition : str, default: parafsi's post-processor definition
 
@@ -468,6 +520,7 @@ class AeroTable:
             flags |= _outside(columns["dynamic_pressure_pa"], float(q_rng[0]), float(q_rng[1]))
         columns["extrapolated"] = flags
         tau = np.asarray(t_over_t_fill, dtype=float).ravel()
+        rm = np.asarray(mass_ratio, dtype=float).ravel()
 
         def curve(name: str, values: ArrayLike | None, n: int) -> NDArray:
             arr = np.zeros(n) if values is None else np.asarray(values, dtype=float).ravel()
@@ -476,22 +529,43 @@ class AeroTable:
                                      f"(one per grid node); got {arr.size}.")
             return arr
 
-        opening = pd.DataFrame({
-            "t_over_t_fill": tau,
-            "drag_area_ratio": curve("drag_area_ratio", drag_area_ratio, tau.size),
-            "drag_area_ratio_sigma": curve("drag_area_ratio_sigma", drag_area_ratio_sigma,
-                                           tau.size),
-            "projected_area_ratio": curve("projected_area_ratio", projected_area_ratio,
-                                          tau.size),
-            "projected_area_ratio_sigma": curve("projected_area_ratio_sigma",
-                                                projected_area_ratio_sigma, tau.size)})
-        rm = np.asarray(mass_ratio, dtype=float).ravel()
+        curve_names = ("drag_area_ratio", "drag_area_ratio_sigma", "projected_area_ratio",
+                       "projected_area_ratio_sigma")
+        given = dict(zip(curve_names, (drag_area_ratio, drag_area_ratio_sigma,
+                                       projected_area_ratio, projected_area_ratio_sigma),
+                         strict=True))
+        per_mass = any(v is not None and np.ndim(v) == 2 for v in given.values())
+        if per_mass:
+            shape2 = (tau.size, rm.size)
+            opening_cols: dict[str, NDArray] = {"t_over_t_fill": np.repeat(tau, rm.size),
+                                                "mass_ratio": np.tile(rm, tau.size)}
+            for name, v in given.items():
+                arr = np.zeros(shape2) if v is None else np.asarray(v, dtype=float)
+                if arr.ndim == 1 and arr.size == tau.size:
+                    arr = np.repeat(arr[:, None], rm.size, axis=1)
+                if arr.shape != shape2:
+                    raise ParameterError(f"AeroTable.from_arrays: {name!r} must have shape "
+                                         f"{shape2} (t_over_t_fill x mass_ratio) or "
+                                         f"({tau.size},); got {arr.shape}.")
+                opening_cols[name] = arr.ravel()
+        else:
+            opening_cols = {"t_over_t_fill": tau,
+                            **{name: curve(name, v, tau.size) for name, v in given.items()}}
+        opening = pd.DataFrame(opening_cols)
         rm_rng = mass_ratio_range if mass_ratio_range is not None else (
             (float(rm.min()), float(rm.max())) if rm.size else (0.0, 0.0))
+        n_nodes = np.broadcast_to(np.asarray(fill_constant, dtype=float), rm.shape).copy() \
+            if np.ndim(fill_constant) == 0 else curve("fill_constant", fill_constant, rm.size)
+        n_sigma = np.broadcast_to(np.asarray(fill_constant_sigma, dtype=float),
+                                  rm.shape).copy() if np.ndim(fill_constant_sigma) == 0 \
+            else curve("fill_constant_sigma", fill_constant_sigma, rm.size)
         cx_frame = pd.DataFrame({"mass_ratio": rm, "cx": curve("cx", cx, rm.size),
                                  "cx_sigma": curve("cx_sigma", cx_sigma, rm.size),
+                                 "fill_constant": n_nodes, "fill_constant_sigma": n_sigma,
                                  "extrapolated": _outside(rm, float(rm_rng[0]),
                                                           float(rm_rng[1]))})
+        fill_constant = float(np.mean(n_nodes)) if n_nodes.size else float(fill_constant)
+        fill_constant_sigma = float(np.mean(n_sigma)) if n_sigma.size else 0.0
         prov = {"run_ids": [], "fit_method": "tabulated", "cv_scores": {}}
         prov.update(_jsonable("AeroTable.from_arrays", provenance))
         return cls(reference_area_m2=reference_area_m2,
@@ -526,13 +600,31 @@ class AeroTable:
         """Cross-validation scores per output, as stored in the header."""
         return _thaw(self.provenance["cv_scores"])
 
-    def fill_time_s(self, speed_m_s: ArrayLike) -> NDArray:
-        """t_fill = n D0 / V [s] for speed at line stretch ``speed_m_s`` [m/s]."""
+    @property
+    def spans_mass_ratio(self) -> bool:
+        """True when the opening curves or the fill constant vary with the mass ratio."""
+        n = self._arrays["cx"]["fill_constant"]
+        return bool(self._arrays["opening_mass_ratio"] is not None or np.ptp(n) > 0.0)
+
+    def fill_time_s(self, speed_m_s: ArrayLike, mass_ratio: float | None = None) -> NDArray:
+        """t_fill = n D0 / V [s] for speed at line stretch ``speed_m_s`` [m/s].
+
+        ``mass_ratio`` [-] selects n (:meth:`fill_constant_at`); it is required when the
+        table's fill constant varies with the mass ratio.
+        """
         v = np.asarray(speed_m_s, dtype=float)
         if np.any(~np.isfinite(v) | (v <= 0.0)):
             raise ParameterError(f"AeroTable.fill_time_s: 'speed_m_s' must be finite and "
                                  f"> 0 m/s. Got {speed_m_s!r} m/s instead.")
-        return (self.fill_constant * self.reference_length_m / v)[()]
+        if mass_ratio is None:
+            if self.spans_mass_ratio:
+                raise ParameterError(
+                    "AeroTable.fill_time_s: this table's fill constant depends on the mass "
+                    f"ratio (sampled {list(self.mass_ratio_range)}); pass mass_ratio [-].")
+            n = self.fill_constant
+        else:
+            n = float(self.fill_constant_at(mass_ratio, warn=False))
+        return (n * self.reference_length_m / v)[()]
 
     # ------------------------------------------------------------------ static queries
     def _interpolator(self, name: str) -> PchipInterpolator | None:
@@ -683,40 +775,79 @@ class AeroTable:
         tau = np.asarray(t_over_t_fill, dtype=float)
         return (_outside(tau, 0.0, self.opening_end) | ~np.isfinite(tau))[()]
 
-    def _opening(self, name: str, t_over_t_fill: ArrayLike, warn: bool) -> NDArray:
+    def _opening(self, name: str, t_over_t_fill: ArrayLike, warn: bool,
+                 mass_ratio: float | None = None) -> NDArray:
         tau = np.asarray(t_over_t_fill, dtype=float)
         if warn:
             self._warn("opening", np.atleast_1d(self.opening_extrapolated(tau)),
                        f"t/t_fill in [0, {self.opening_end:.6g}]",
                        consequence="values there are held at the end node (after the "
                                    "opening the steady coefficients apply)")
+        curve = self.opening_curve(name, mass_ratio, warn=warn)
         cache = self._arrays.setdefault("interp", {})
-        if name not in cache:
-            cache[name] = PchipInterpolator(self._arrays["tau"], self._arrays["opening"][name],
-                                            extrapolate=False)
+        key = (name, None if mass_ratio is None else float(mass_ratio))
+        if key not in cache:
+            cache[key] = PchipInterpolator(self._arrays["tau"], curve, extrapolate=False)
         grid = self._arrays["tau"]
-        return cache[name](np.clip(tau, grid[0], grid[-1]))[()]
+        return cache[key](np.clip(tau, grid[0], grid[-1]))[()]
 
-    def drag_area_ratio(self, t_over_t_fill: ArrayLike, *, warn: bool = True) -> NDArray:
+    def opening_curve(self, name: str, mass_ratio: float | None = None, *,
+                      warn: bool = True) -> NDArray:
+        """One opening column on the t/t_fill grid at one mass ratio.
+
+        Parameters
+        ----------
+        name : str
+            ``drag_area_ratio``, ``projected_area_ratio`` or their ``_sigma``.
+        mass_ratio : float or None, default: None
+            R_m [-]; PCHIP between the mass-ratio nodes, held beyond them. None: the mean
+            curve over the nodes (tables with one curve: that curve).
+        warn : bool, default: True
+            Warn when ``mass_ratio`` lies outside the sampled range.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_t,)
+        """
+        values = self._arrays["opening"][name]
+        m = self._arrays["opening_mass_ratio"]
+        if m is None or values.shape[1] == 1:
+            return values[:, 0]
+        if mass_ratio is None:
+            return values.mean(axis=1)
+        rm = float(mass_ratio)
+        if warn:
+            lo, hi = self.mass_ratio_range
+            self._warn("mass-ratio", np.atleast_1d(self.cx_extrapolated(rm)),
+                       f"mass ratio in [{lo:.6g}, {hi:.6g}]")
+        f = PchipInterpolator(m, values, axis=1, extrapolate=False)
+        out = f(np.clip(rm, m[0], m[-1]))
+        return np.maximum(out, 0.0)
+
+    def drag_area_ratio(self, t_over_t_fill: ArrayLike, mass_ratio: float | None = None, *,
+                        warn: bool = True) -> NDArray:
         """C_D S(t) / C_D S_steady during the opening [-] at t/t_fill [-].
 
-        ``warn`` as in :meth:`coefficients` (queries outside ``[0, opening_end]``).
+        ``mass_ratio`` [-] as in :meth:`opening_curve`; ``warn`` as in :meth:`coefficients`
+        (queries outside ``[0, opening_end]``).
         """
-        return self._opening("drag_area_ratio", t_over_t_fill, warn)
+        return self._opening("drag_area_ratio", t_over_t_fill, warn, mass_ratio)
 
-    def drag_area_ratio_sigma(self, t_over_t_fill: ArrayLike, *, warn: bool = True
-                              ) -> NDArray:
-        """1-sigma of the drag-area ratio [-] at t/t_fill [-]."""
-        return self._opening("drag_area_ratio_sigma", t_over_t_fill, warn)
+    def drag_area_ratio_sigma(self, t_over_t_fill: ArrayLike, mass_ratio: float | None = None,
+                              *, warn: bool = True) -> NDArray:
+        """1-sigma of the drag-area ratio [-] at t/t_fill [-] (``mass_ratio`` [-])."""
+        return self._opening("drag_area_ratio_sigma", t_over_t_fill, warn, mass_ratio)
 
-    def projected_area_ratio(self, t_over_t_fill: ArrayLike, *, warn: bool = True) -> NDArray:
-        """A_p(t) / A_p,steady during the opening [-] at t/t_fill [-]."""
-        return self._opening("projected_area_ratio", t_over_t_fill, warn)
+    def projected_area_ratio(self, t_over_t_fill: ArrayLike, mass_ratio: float | None = None,
+                             *, warn: bool = True) -> NDArray:
+        """A_p(t) / A_p,steady during the opening [-] at t/t_fill [-] (``mass_ratio`` [-])."""
+        return self._opening("projected_area_ratio", t_over_t_fill, warn, mass_ratio)
 
-    def projected_area_ratio_sigma(self, t_over_t_fill: ArrayLike, *, warn: bool = True
+    def projected_area_ratio_sigma(self, t_over_t_fill: ArrayLike,
+                                   mass_ratio: float | None = None, *, warn: bool = True
                                    ) -> NDArray:
-        """1-sigma of the projected-area ratio [-] at t/t_fill [-]."""
-        return self._opening("projected_area_ratio_sigma", t_over_t_fill, warn)
+        """1-sigma of the projected-area ratio [-] at t/t_fill [-] (``mass_ratio`` [-])."""
+        return self._opening("projected_area_ratio_sigma", t_over_t_fill, warn, mass_ratio)
 
     def cx_extrapolated(self, mass_ratio: ArrayLike) -> NDArray:
         """True where a mass ratio lies outside the sampled range."""
@@ -746,12 +877,20 @@ class AeroTable:
         """1-sigma of Cx [-] at mass ratio ``mass_ratio`` [-]."""
         return self._cx("cx_sigma", mass_ratio, warn)
 
+    def fill_constant_at(self, mass_ratio: ArrayLike, *, warn: bool = True) -> NDArray:
+        """Fill constant n (t_fill = n D0 / V) [-] at R_m = rho (C_D S0)^1.5 / m [-]."""
+        return self._cx("fill_constant", mass_ratio, warn)
+
+    def fill_constant_sigma_at(self, mass_ratio: ArrayLike, *, warn: bool = True) -> NDArray:
+        """1-sigma of the fill constant [-] at mass ratio ``mass_ratio`` [-]."""
+        return self._cx("fill_constant_sigma", mass_ratio, warn)
+
     # ------------------------------------------------------------------ I/O
     def header(self) -> dict[str, Any]:
         """The JSON header (``aero_table.json``) as a plain dict."""
         with_q = self.has_dynamic_pressure_axis
         units = {c: UNITS[c] for c in (*_static_columns(with_q), *OPENING_COLUMNS,
-                                       *CX_COLUMNS, "fill_constant")}
+                                       *CX_COLUMNS)}
         return {
             "format": FORMAT, "format_version": FORMAT_VERSION,
             "parafsi_version": __version__,
@@ -768,6 +907,7 @@ class AeroTable:
                        "mass_ratio": list(self.mass_ratio_range)},
             "opening": {"fill_constant": float(self.fill_constant),
                         "fill_constant_sigma": float(self.fill_constant_sigma),
+                        "fill_constant_definition": FILL_CONSTANT_DEFINITION,
                         "t_fill_definition": self.t_fill_definition},
             "files": dict(FILES),
         }
@@ -806,9 +946,11 @@ class AeroTable:
         if not isinstance(header, dict) or header.get("format") != FORMAT:
             raise ReadError(f"{where}: 'format' must be {FORMAT!r}; got "
                             f"{header.get('format') if isinstance(header, dict) else header!r}.")
-        if header.get("format_version") != FORMAT_VERSION:
+        if header.get("format_version") not in READABLE_VERSIONS:
             raise ReadError(f"{where}: 'format_version' {header.get('format_version')!r} is "
-                            f"not supported (this parafsi reads version {FORMAT_VERSION}).")
+                            f"not supported (this parafsi reads versions "
+                            f"{', '.join(map(str, READABLE_VERSIONS))}; a newer table needs "
+                            f"a newer parafsi).")
         try:
             ref, ranges, opening = header["reference"], header["ranges"], header["opening"]
             files, provenance = header["files"], header["provenance"]
