@@ -304,10 +304,21 @@ class Sweep:
     axes : tuple of (str, tuple)
         ``("section.field", values)`` in file order; the expansion is their Cartesian
         product, the first axis varying slowest.
+    combine : {"product", "zip"}, default: "product"
+        ``zip`` (``[sweep] combine = "zip"`` in the file): the lists have one length and
+        case i takes the i-th value of each (a list of chosen points, e.g. the cases
+        ``parafsi fit --suggest`` proposes).
     """
 
     base: CaseConfig
     axes: tuple[tuple[str, tuple[Any, ...]], ...] = ()
+    combine: str = "product"
+
+    def _combos(self):
+        values = [v for _, v in self.axes]
+        if self.combine == "zip":
+            return zip(*values, strict=True)
+        return itertools.product(*values)
 
     def cases(self) -> list[CaseConfig]:
         """One validated CaseConfig per combination, each with a stable, unique case id."""
@@ -315,7 +326,7 @@ class Sweep:
             return [self.base]
         keys = [k for k, _ in self.axes]
         out = []
-        for combo in itertools.product(*(v for _, v in self.axes)):
+        for combo in self._combos():
             cfg = self.base
             for k, v in zip(keys, combo, strict=True):
                 cfg = cfg.with_value(k, v)
@@ -333,7 +344,11 @@ class Sweep:
         return out
 
     def __len__(self) -> int:
-        return math.prod(len(v) for _, v in self.axes) if self.axes else 1
+        if not self.axes:
+            return 1
+        if self.combine == "zip":
+            return len(self.axes[0][1])
+        return math.prod(len(v) for _, v in self.axes)
 
 
 def _id_tag(key: str, value: Any) -> str:
@@ -406,7 +421,13 @@ def load_sweep(path: str | os.PathLike, *, overrides: Mapping[str, Any] | Sequen
     data = _apply_overrides(data, overrides)
     base = _build(data, source=str(path))
     axes = []
-    for sec, content in (data.get("sweep") or {}).items():
+    sweep_table = dict(data.get("sweep") or {})
+    combine = sweep_table.pop("combine", "product")
+    if combine not in ("product", "zip"):
+        raise ConfigError(f"{path}: [sweep] combine must be \"product\" (every combination) "
+                          f"or \"zip\" (lists of one length, case i = the i-th values). Got "
+                          f"{combine!r} instead.")
+    for sec, content in sweep_table.items():
         if sec not in SECTIONS or not isinstance(content, Mapping):
             raise ConfigError(f"{path}: [sweep.{sec}] must name a section, one of: "
                               f"{', '.join(SECTIONS)}.")
@@ -417,7 +438,11 @@ def load_sweep(path: str | os.PathLike, *, overrides: Mapping[str, Any] | Sequen
                                   f"non-empty list. Got {values!r} instead.")
             vals = [_coerce(SECTIONS[sec], field_name, v) for v in vals]
             axes.append((f"{sec}.{field_name}", tuple(vals)))
-    sweep = Sweep(base=base, axes=tuple(axes))
+    if combine == "zip" and len({len(v) for _, v in axes}) > 1:
+        lengths = ", ".join(f"sweep.{k} {len(v)}" for k, v in axes)
+        raise ConfigError(f"{path}: [sweep] combine = \"zip\" needs lists of one length; "
+                          f"got {lengths}.")
+    sweep = Sweep(base=base, axes=tuple(axes), combine=combine)
     try:
         sweep.cases()  # validate every combination now, not half-way through writing
     except ParameterError as err:
