@@ -33,6 +33,54 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="extra GP optimizer starts (default 2)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    parser.add_argument("--suggest", type=int, default=None, metavar="N",
+                        help="also propose the N next runs that most reduce the table's "
+                             "uncertainty over the descent envelope (needs --suggest-case); "
+                             "written as TABLE_DIR/suggested_cases.toml for parafsi decks")
+    parser.add_argument("--suggest-case", type=Path, default=None, metavar="CASE.toml",
+                        help="case file of the descent (payload, deployment, [descent]) "
+                             "whose envelope weights the suggestion")
+    parser.add_argument("--suggest-height", type=float, default=150.0, metavar="M",
+                        help="release height of the envelope's descents [m] (default 150)")
+    parser.add_argument("--suggest-wind", type=Path, default=None, metavar="WIND.csv",
+                        help="wind profile of the envelope's descents (default calm)")
+
+
+def _suggest(args: argparse.Namespace, result) -> None:
+    from .._io import atomic_write_text
+    from ..config import load_sweep
+    from ..surrogate.suggest import (
+        descent_envelope,
+        plot_suggestion,
+        suggest_runs,
+        suggestion_case_text,
+    )
+
+    sweep = load_sweep(args.suggest_case)
+    cases = sweep.cases()
+    base = next((c for c in cases if c.case.kind == "finite_mass"), sweep.base)
+    wind = None
+    if args.suggest_wind is not None:
+        from ..dynamics import read_wind_csv
+
+        wind = read_wind_csv(args.suggest_wind,
+                             roughness_length_m=base.descent.wind_roughness_length_m)
+    env = descent_envelope(base, result.table, height_m=args.suggest_height, wind=wind)
+    sug = suggest_runs(result, env, args.suggest, payload_mass_kg=base.payload.mass_kg)
+    out = Path(args.output)
+    path = atomic_write_text(out / "suggested_cases.toml",
+                             suggestion_case_text(base, sug, source=str(args.summary_dir)))
+    before, after = sum(sug.imse_before.values()), sum(sug.imse_after.values())
+    print(f"suggest: {len(sug.cases)} next runs over the descent envelope "
+          f"({env.source}); envelope-integrated variance {before:.3g} -> {after:.3g} "
+          f"({after / before:.0%})")
+    for k, r in enumerate(sug.cases.itertuples(index=False)):
+        print(f"  {k + 1}: angle of attack {math.degrees(r.angle_of_attack_rad):.4g} deg, "
+              f"{r.speed_m_s:.4g} m/s (q {r.dynamic_pressure_pa:.4g} Pa), payload "
+              f"{r.payload_mass_kg:.5g} kg")
+    print(f"  wrote {path} (parafsi decks {path} -o DECKS)")
+    if not args.no_plots:
+        plot_suggestion(result, sug, out / "plots" / "suggestion.png")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -45,6 +93,19 @@ def run(args: argparse.Namespace) -> int:
                            min_dynamic_pressure_span=args.min_q_span,
                            opening_end=args.opening_end, n_restarts_optimizer=args.restarts,
                            seed=args.seed)
+    if args.suggest is not None:
+        from .._exceptions import ParameterError
+
+        if args.suggest < 1:
+            raise ParameterError(f"--suggest must be a number of runs >= 1; got "
+                                 f"{args.suggest}.")
+        if args.suggest_case is None:
+            raise ParameterError("--suggest needs --suggest-case CASE.toml: the descent whose "
+                                 "envelope (angles of attack, dynamic pressures) the next "
+                                 "runs should cover.")
+        if not args.suggest_height > 0:
+            raise ParameterError(f"--suggest-height must be > 0 m; got "
+                                 f"{args.suggest_height} m.")
     with progress_bar("fitting", quiet=args.quiet) as progress:
         result = fit_summary_dir(args.summary_dir, settings, progress=progress)
     paths = write_fit(result, args.output, plots=not args.no_plots)
@@ -88,6 +149,8 @@ def run(args: argparse.Namespace) -> int:
     bad = [k for k, v in rep["physics_checks"].items() if v is False]
     if bad:
         print(f"warning: physics checks failed: {', '.join(bad)} (see the report)")
+    if args.suggest is not None:
+        _suggest(args, result)
     plots = f" and {len(paths['plots'])} plots (plots/)" if paths["plots"] else ""
     print(f"wrote {Path(paths['table']).name} + 3 CSV tables, {paths['report_json'].name}, "
           f"{paths['report_text'].name}{plots} in {args.output}")

@@ -69,7 +69,9 @@ def keys_reference() -> str:
         "Generated from the section dataclasses of `parafsi.config` by",
         "`parafsi.config.keys_reference()` (a test keeps this file equal to it). Every value is",
         "SI with the unit in the key name; `*_deg` keys are converted to radians on reading.",
-        "A `[sweep.<table>]` table takes a list of values for any key below.",
+        "A `[sweep.<table>]` table takes a list of values for any key below; the lists combine",
+        "as every combination, or element-wise with `combine = \"zip\"` directly under",
+        "`[sweep]` (lists of one length, case i takes the i-th values).",
         "",
     ]
     for table, cls in SECTIONS.items():

@@ -16,6 +16,8 @@ __all__ = ["case_file_text"]
 
 
 def _value(v: Any) -> str:
+    if hasattr(v, "item") and not isinstance(v, (list, tuple, str)):
+        v = v.item()                       # numpy scalars
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, int):
@@ -23,7 +25,7 @@ def _value(v: Any) -> str:
     if isinstance(v, float):
         if not math.isfinite(v):
             raise ValueError(f"a case file cannot hold the number {v!r}")
-        return repr(v)
+        return repr(float(v))
     if isinstance(v, str):
         return json.dumps(v, ensure_ascii=False)
     if isinstance(v, (list, tuple)):
