@@ -15,7 +15,6 @@ import pytest
 from parafsi import ReadError
 from parafsi.cli import main
 from parafsi.surrogate import AeroTable, FitSettings, fit_summary_dir
-from parafsi.surrogate._frames import PHYSICAL_RANGES
 
 from ..surrogate._synthetic import true_c_t, write_summary_dir
 from ..surrogate._tables import simple_table
@@ -85,6 +84,8 @@ def test_predict_refuses_a_table_with_c_t_of_the_wrong_sign(tmp_path, capsys):
 
 
 def test_reader_and_fit_share_one_range_table():
+    from parafsi.surrogate._frames import PHYSICAL_RANGES
+
     # every coefficient the table stores and the summary feeds is in the one range table
     for name in ("c_t", "c_n", "c_m", "cx", "fill_constant", "drag_area_ratio",
                  "projected_area_ratio"):

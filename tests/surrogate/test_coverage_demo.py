@@ -42,7 +42,7 @@ def test_every_output_covers_inside_the_binomial_band(demo_fit):
     for name in expected:
         sc = cv[name]
         lo, hi = sc["band_1sigma"]
-        assert sc["n"] == 48
+        assert sc["coverage_n"] == 48            # runs (a curve's nodes count as one run)
         # 90 % band of 48 runs around 0.683: [0.5625, 0.7917]
         assert lo == pytest.approx(27 / 48) and hi == pytest.approx(38 / 48)
         assert lo <= sc["coverage_1sigma"] <= hi, (name, sc)

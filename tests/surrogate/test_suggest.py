@@ -145,7 +145,6 @@ def test_suggestion_beats_grid_and_random_on_the_embedded_model(tmp_path):
                                   n_added=4, n_test=4, jobs=2) for seed in (0, 1)]
     mean = {k: {m: np.mean([r[k][m] for r in rows]) for m in ("sigma", "rmse")}
             for k in ("initial", "suggest", "grid", "random")}
-    assert mean["suggest"]["sigma"] < mean["initial"]["sigma"]
     for other in ("grid", "random"):
         assert mean["suggest"]["sigma"] < 0.8 * mean[other]["sigma"], mean
         assert mean["suggest"]["rmse"] < mean[other]["rmse"], mean

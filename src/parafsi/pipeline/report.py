@@ -409,8 +409,11 @@ inputs {_esc(', '.join(rep['inputs']))}; method {_esc(rep['fit_method'])}; sourc
 defines it: {_esc(rep.get('sigma_definition', ''))}.</p>
 <p>Coefficients at the sampled angles{q_text} (AeroTable.coefficients, mean &plusmn; 1 sigma):</p>
 {_table(["alpha [deg]", "C_T", "C_N", "C_m"], coef, [True, True, True, True])}
-<p>Fill constant n = {table.fill_constant:.4g} &plusmn; {table.fill_constant_sigma:.2g}
-(t_fill = n D0 / V, mean and spread over the runs; {_esc(src)}). Cross-validation:</p>
+<p>Fill constant n (t_fill = n D0 / V) against the mass ratio R_m, mean &plusmn; predictive
+run-to-run spread ({_esc(src)}): {_esc('; '.join(
+    f"{r.fill_constant:.4g} +- {r.fill_constant_sigma:.2g} at R_m {r.mass_ratio:.3g}"
+    for r in table.opening_cx.iloc[[0, -1]].itertuples(index=False)))}.
+Cross-validation:</p>
 {_table(["output", "scheme", "rmse", "max |error|", "inside 1-sigma", "source"], cv,
         [False, False, True, True, True, False])}
 {plots}"""

@@ -299,6 +299,7 @@ def _calibrate(cv: dict, z: NDArray, settings: FitSettings, *,
     with np.errstate(invalid="ignore", divide="ignore"):
         cal = calibration(z, enabled=settings.calibrate_sigma, groups=groups)
     cv.update({k: v for k, v in cal.items() if k != "n"})
+    cv["coverage_n"] = cal["n"]
     cv["calibration_factor"] = cal.pop("factor")
     cv["calibration_rule"] = cal.pop("rule")
     return {"factor": cv["calibration_factor"], **cal}
