@@ -34,6 +34,16 @@ def test_predict_with_polygon_area(tmp_path, capsys):
     assert doc["decision"]["go"] is (doc["decision"]["fraction"] >= 0.8)
     assert doc["decision"]["reason"] in text
     assert doc["nominal"]["time_s"] == pytest.approx(9.43, abs=0.05)   # seed: 9.4 s
+    # the table uncertainties that entered the circle, with their sizes (example table:
+    # C_T sigma 0.03 on 0.55, fill constant 4.94 +- 0.25, the case file's n an override)
+    assert "table uncertainties in the circle" in text
+    entered = {e["name"]: e for e in doc["inputs"]["table_uncertainties"]}
+    assert set(entered) == {"C_T", "C_N", "C_m", "opening drag-area ratio", "fill time"}
+    assert entered["C_T"]["sigma"] == pytest.approx(0.03, rel=1e-6)
+    assert entered["C_T"]["relative"] == pytest.approx(0.03 / 0.55, rel=1e-3)
+    assert entered["fill time"]["sigma"] == pytest.approx(0.25 / 4.94, rel=1e-9)
+    assert "explicit override n = 4.965" in entered["fill time"]["at"]
+    assert "C_T: +-0.03 (5.5 %)" in text
     png = (out / "prediction.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
     cov = np.array(doc["prediction"]["covariance_m2"])

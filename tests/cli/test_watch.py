@@ -53,6 +53,9 @@ def test_replay_of_the_example_log(tmp_path, capsys):
         assert f >= 0.75 - 2e-3 and r["overlap"] == pytest.approx(f, abs=2e-3)
     assert "watch: end_of_replay" in cap.err and "garbage 13" in cap.err
     assert "p95" in cap.err
+    # the table uncertainty the analytic predictor uses, with its size
+    assert "table uncertainties in the circle (analytic predictor" in cap.err
+    assert "C_T: +-0.03 (5.5 %)" in cap.err and "C_N:" not in cap.err
     logged = (out / "decisions.jsonl").read_text().splitlines()
     assert logged[1:-1] == cap.out.splitlines()
     n_in = sum(1 for x in (out / "input.jsonl").read_text().splitlines()
@@ -75,6 +78,10 @@ def test_monte_carlo_predictor_states_its_sample_count(tmp_path, capsys):
     # 146 m with the example case takes 6.2 s (the seed's test 1: 6.19 s).
     assert recs[-1]["fall_time_s"] == pytest.approx(6.19, abs=0.15)
     assert "16 samples" in cap.err
+    # every table uncertainty the Monte Carlo draws, with its size and where n came from
+    for name in ("C_T:", "C_N:", "C_m:", "opening drag-area ratio:", "fill time:"):
+        assert name in cap.err
+    assert "explicit override n = 4.965" in cap.err
 
 
 def _free_port(kind=socket.SOCK_DGRAM) -> int:

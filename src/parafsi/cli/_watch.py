@@ -211,10 +211,10 @@ def _state_table_uncertainties(predictor: Any, cfg: Any, table: Any) -> None:
     if getattr(predictor, "name", "") != "montecarlo":
         # the analytic predictor uses only C_T's sigma (first-order fall-time spread)
         entries = [e for e in entries if e["name"] == "C_T"]
-    print(f"watch: table uncertainties in the circle ({getattr(predictor, 'name', '?')} "
+    print(f"  table uncertainties in the circle ({getattr(predictor, 'name', '?')} "
           f"predictor, 1-sigma as drawn):", file=sys.stderr)
     for line in uncertainty_lines(entries):
-        print(line, file=sys.stderr)
+        print("  " + line, file=sys.stderr)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -229,8 +229,6 @@ def run(args: argparse.Namespace) -> int:
     table = AeroTable.read(args.table)
     area = _area(args)
     predictor = PREDICTORS[args.predictor](cfg, table, args, area)
-    if not getattr(args, "quiet", False):
-        _state_table_uncertainties(predictor, cfg, table)
     settings = _settings(args, cfg)
     out = Path(args.out)
     stop = threading.Event()
@@ -260,4 +258,5 @@ def run(args: argparse.Namespace) -> int:
             server.server_close()
     if not getattr(args, "quiet", False):
         print(_summary_text(summary, predictor), file=sys.stderr)
+        _state_table_uncertainties(predictor, cfg, table)
     return 0
