@@ -134,15 +134,18 @@ def test_cli_suggest_needs_a_case(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_suggestion_beats_grid_and_random_on_the_embedded_model(tmp_path):
-    """Two seeds of a 6-run design + 4 runs per strategy. Margin (loose, stated): the
-    suggestion's envelope sigma is below 0.8 x the grid's and the random design's, and its
-    error against embedded runs at envelope states below theirs, in the mean over seeds
-    (benchmarks/bench_suggest.py measured 2-3x and ~10x on 8 + 8 runs)."""
+    """Seeds 0 and 1 of benchmarks/bench_suggest.py (8-run design + 8 runs per strategy, 8
+    truth runs). Margin (loose, stated): in the mean over the seeds the suggestion's
+    envelope sigma is below 0.8 x the grid's and the random design's, and its error against
+    embedded runs at envelope states below theirs (the benchmark measured 2-10x lower
+    sigma and 4-50x lower error over 4 seeds). Smaller designs (6 + 4) did not separate
+    reliably: with few runs the refitted hyperparameters move the sigma as much as the
+    design does."""
     base = load_sweep(EXAMPLES / "paper_dgb.toml",
                       overrides={**COARSE_OVERRIDES,
                                  "descent.release_platform": "aircraft"}).cases()[1]
-    rows = [active_learning_study(base, tmp_path / f"s{seed}", seed=seed, n_initial=6,
-                                  n_added=4, n_test=4, jobs=2) for seed in (0, 1)]
+    rows = [active_learning_study(base, tmp_path / f"s{seed}", seed=seed, jobs=2)
+            for seed in (0, 1)]
     mean = {k: {m: np.mean([r[k][m] for r in rows]) for m in ("sigma", "rmse")}
             for k in ("initial", "suggest", "grid", "random")}
     for other in ("grid", "random"):
