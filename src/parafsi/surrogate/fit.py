@@ -99,8 +99,10 @@ class FitSettings:
     cv_folds : int, default: 5
         k of the k-fold cross-validation.
     calibrate_sigma : bool, default: True
-        Scale a GP output's sigma up by the RMS z-score of its held-out residuals when that
-        exceeds 1 (the cross-validation estimate of the GP variance).
+        Calibrate every output's sigma on cross-validation: scale it up by the RMS z-score
+        of the held-out residuals when that exceeds 1; when the 1-sigma coverage then lies
+        outside the 90 % binomial band around 0.683, multiply it by the 68.3 % quantile of
+        the held-out |z| instead (:func:`parafsi.surrogate._cv.calibration`).
     n_restarts_optimizer : int, default: 2
         Extra starts of the GP hyperparameter optimizer.
     seed : int, default: 0
