@@ -6,17 +6,18 @@ runs, and a light payload's opening load (Cx) differs from a heavy one's. Each o
 outputs is therefore a *population* quantity: at a mass ratio, the mean of the runs there
 and their spread (what the next drop at that mass ratio will show).
 
-Both are Gaussian-kernel (Nadaraya-Watson) averages in R_m with weights
-``w_i = exp(-((R_m - R_m,i) / h)^2 / 2)``: the local mean ``m = sum w y / sum w`` and the
-local unbiased variance ``s^2 = sum w (y - m)^2 / (V1 - V2 / V1)`` (V1 = sum w,
-V2 = sum w^2). The 1-sigma is the predictive one for a new run,
-``s sqrt(1 + 1 / n_eff)`` with ``n_eff = V1^2 / V2`` (the spread plus the uncertainty of the
-local mean). Where fewer than two runs carry weight (``n_eff < 1.5``) the variance is the
-pooled one of all runs about their local means. The bandwidth h is chosen from
-:data:`BANDWIDTHS` (times the sampled mass-ratio span) by the smallest leave-one-out RMSE;
-ties (within 1 %) go to the wider h. A kernel average never leaves the range of the data, so
-between and beyond the sampled mass ratios it holds the nearest population's values instead
-of inventing a trend.
+Both come from a Gaussian-kernel local regression in R_m with weights
+``w_i = exp(-((R_m - R_m,i) / h)^2 / 2)``, local constant (Nadaraya-Watson) or local linear:
+the mean is ``l . y`` with the equivalent kernel l, the variance the weighted residual
+variance ``sum w r^2 / (V1 (1 - p / n_eff))`` (p = 1 or 2 local parameters, V1 = sum w,
+``n_eff = V1^2 / sum w^2``), and the 1-sigma the predictive one for a new run,
+``s sqrt(1 + sum l^2)`` (the spread plus the uncertainty of the local mean). Where too few
+runs carry weight the variance is the pooled one of all runs about their local means. The
+degree and the bandwidth h (:data:`BANDWIDTHS` times the sampled mass-ratio span) are chosen
+by the smallest leave-one-out RMSE; within 1 % the local constant and the wider h win. The
+local fit is clipped to the range of the runs that carry weight, so between and beyond the
+sampled mass ratios it stays between the nearby populations' values instead of
+extrapolating a slope.
 """
 
 from __future__ import annotations
