@@ -82,6 +82,9 @@ class AeroData:
         Mass ratio, opening-load factor C_x and its 1-sigma (reporting only).
     source : str
         Where the data came from.
+    mass_ratio : float or None, default: None
+        Mass ratio R_m [-] at which the opening curves and the fill constant were taken from
+        a table that tabulates them against it (None: the source has one set for all).
     """
 
     static: NDArray[np.float64]
@@ -95,6 +98,7 @@ class AeroData:
     includes_munk_moment: bool = True
     cx: NDArray[np.float64] = field(default_factory=lambda: np.zeros((3, 0)))
     source: str = ""
+    mass_ratio: float | None = None
 
     def __post_init__(self) -> None:
         if self.static.ndim != 3 or self.static.shape[1:] != (6, N_ALPHA):
@@ -131,7 +135,7 @@ class AeroData:
                     fill_constant_sigma: float = 0.0,
                     dynamic_pressure_pa: ArrayLike | None = None,
                     includes_munk_moment: bool = True, cx: ArrayLike | None = None,
-                    source: str = "arrays") -> AeroData:
+                    source: str = "arrays", mass_ratio: float | None = None) -> AeroData:
         """Resample tabulated coefficients onto the kernel grids.
 
         ``alpha_rad`` is 1-D (length m); the static columns are shape (m,) or, with
@@ -176,7 +180,8 @@ class AeroData:
                    fill_constant_sigma=float(fill_constant_sigma),
                    reference_area_m2=float(reference_area_m2),
                    reference_length_m=float(reference_length_m),
-                   includes_munk_moment=includes_munk_moment, cx=cx_arr, source=source)
+                   includes_munk_moment=includes_munk_moment, cx=cx_arr, source=source,
+                   mass_ratio=None if mass_ratio is None else float(mass_ratio))
 
     @classmethod
     def zero(cls, *, reference_area_m2: float = 1.0, reference_length_m: float = 1.0,
@@ -325,12 +330,43 @@ _SOURCES: dict[type, Callable[[Any], AeroData]] = {
 _N_SAMPLE = 361
 
 
-def _from_aero_table(table: Any) -> AeroData:
+def table_mass_ratio(table: Any, payload_mass_kg: float, density_kg_m3: float) -> float:
+    """R_m = rho (C_D S0)^1.5 / m of a descent under ``table`` [-].
+
+    C_D S0 is the table's steady axial drag area C_T(0) S0 (at the lowest tabulated dynamic
+    pressure for a q-dependent table), the definition the post-processor uses for the runs
+    (summary column ``mass_ratio``).
+
+    Parameters
+    ----------
+    table : AeroTable
+        The aerodynamic table.
+    payload_mass_kg : float
+        Payload mass m [kg].
+    density_kg_m3 : float
+        Air density rho [kg/m3].
+
+    Returns
+    -------
+    float
+    """
+    q = None
+    if table.has_dynamic_pressure_axis:
+        q = float(table.static["dynamic_pressure_pa"].min())
+    cds = float(table.c_t(0.0, q, warn=False)) * float(table.reference_area_m2)
+    return float(density_kg_m3) * cds**1.5 / float(payload_mass_kg)
+
+
+def _from_aero_table(table: Any, mass_ratio: float | None = None) -> AeroData:
     """Convert a :class:`parafsi.surrogate.AeroTable` to the kernels' AeroData.
 
     The static coefficients are sampled with the table's own (PCHIP) interpolation, without
     extrapolation warnings: beyond the sampled range the table's fitted extrapolation and its
     grown sigma are used as the table defines them, and beyond the grid its end values.
+
+    ``mass_ratio`` [-] selects the opening curves and the fill constant (with its 1-sigma)
+    of a table that tabulates them against the mass ratio; None takes the table's summary
+    (mean over its mass-ratio nodes).
 
     ``includes_munk_moment`` is read from the provenance key of that name when present; by
     default tables of FSI/solver runs (source embedded, lsdyna, mixed) contain it and
@@ -350,18 +386,25 @@ def _from_aero_table(table: Any) -> AeroData:
         else:
             cols[name] = np.stack([np.asarray(fn(alpha, np.full_like(alpha, q), warn=False),
                                               float) for q in qs])
-    op = table.opening
-    tau = op["t_over_t_fill"].to_numpy(float)
+    tau = np.unique(table.opening["t_over_t_fill"].to_numpy(float))
+
+    def curve(name: str) -> np.ndarray:
+        return np.asarray(table.opening_curve(name, mass_ratio, warn=False), float)
+
+    if mass_ratio is None:
+        n, n_sigma = float(table.fill_constant), float(table.fill_constant_sigma)
+    else:
+        n = float(table.fill_constant_at(mass_ratio, warn=False))
+        n_sigma = float(table.fill_constant_sigma_at(mass_ratio, warn=False))
     cx = table.opening_cx
     prov = dict(table.provenance)
     munk = bool(prov.get("includes_munk_moment", prov.get("source") != "synthetic"))
     return AeroData.from_arrays(
         alpha_rad=alpha, dynamic_pressure_pa=qs, t_over_t_fill=tau,
-        drag_area_ratio=op["drag_area_ratio"].to_numpy(float),
-        drag_area_ratio_sigma=op["drag_area_ratio_sigma"].to_numpy(float),
-        projected_area_ratio=op["projected_area_ratio"].to_numpy(float),
-        fill_constant=float(table.fill_constant),
-        fill_constant_sigma=float(table.fill_constant_sigma),
+        drag_area_ratio=curve("drag_area_ratio"),
+        drag_area_ratio_sigma=curve("drag_area_ratio_sigma"),
+        projected_area_ratio=curve("projected_area_ratio"),
+        fill_constant=n, fill_constant_sigma=n_sigma, mass_ratio=mass_ratio,
         reference_area_m2=float(table.reference_area_m2),
         reference_length_m=float(table.reference_length_m),
         includes_munk_moment=munk,
@@ -391,7 +434,7 @@ def register_aero_source(kind: type, converter: Callable[[Any], AeroData]) -> No
     _SOURCES[kind] = converter
 
 
-def as_aero_data(source: Any) -> AeroData:
+def as_aero_data(source: Any, mass_ratio: float | None = None) -> AeroData:
     """Convert an AeroTable, an :class:`AnalyticAero` or an :class:`AeroData` to AeroData.
 
     Parameters
@@ -399,6 +442,9 @@ def as_aero_data(source: Any) -> AeroData:
     source : AeroTable, AnalyticAero, AeroData or a registered type
         The canopy aerodynamics; an AeroData is returned as is, other types go through
         their converter (:func:`register_aero_source`).
+    mass_ratio : float or None, default: None
+        Mass ratio R_m [-] of the descent: an AeroTable's opening curves and fill constant
+        are taken there (other sources have one set for every mass ratio).
 
     Raises
     ------
@@ -410,7 +456,7 @@ def as_aero_data(source: Any) -> AeroData:
             return conv(source)
     conv = _table_converter(source)
     if conv is not None:
-        return conv(source)
+        return conv(source, mass_ratio)
     raise ParameterError(
         f"Unknown aerodynamic source {type(source).__name__!r}: expected a "
         "parafsi.surrogate.AeroTable, an AnalyticAero or an AeroData.")
