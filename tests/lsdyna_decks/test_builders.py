@@ -48,22 +48,110 @@ def test_infinite_mass_confluence_fixed_and_inflow(im):
     v = cfg.flow.speed_m_s * np.array([math.sin(a), 0.0, math.cos(a)])
     motions = sorted(deck.find(L.BoundaryPrescribedMotionSet), key=lambda k: k.dof)
     assert [m.dof for m in motions] == [1, 2, 3] and all(m.vad == 0 for m in motions)
-    assert np.allclose([m.sf for m in motions], v, rtol=1e-15)
+    # one curve per component, SF = 1 (never 0, which LS-DYNA reads as 1.0): the curve is
+    # the ramped component, zero for y
+    assert all(m.sf == 1.0 for m in motions)
+    ramp = cfg.run.inflow_ramp_s
+    for m, comp in zip(motions, v, strict=True):
+        curve = next(c for c in deck.find(L.DefineCurve) if c.lcid == m.lcid)
+        assert curve.a1[:2].tolist() == [0.0, ramp] and curve.a1[-1] > cfg.run.end_time_s
+        assert curve.o1.tolist() == pytest.approx([0.0, comp, comp], rel=1e-15, abs=0)
+    assert len({m.lcid for m in motions}) == 3
     inflow = next(k for k in deck.find(L.SetNodeList) if k.sid == motions[0].nsid)
     # a positive angle of attack blows toward +x: air enters through -Z and -X faces
     expected = np.union1d(box.face_nodes("inflow"), box.face_nodes("side_xmin"))
     assert np.array_equal(np.sort(inflow.nodes - s.n_nodes - 1), expected)
     seg = one(deck, L.SetSegment)
     assert one(deck, L.BoundaryNonReflecting).ssid == seg.sid
+    # the outflow face is an ambient pressure-outflow layer, the sides non-reflecting
     assert seg.nodes.shape[0] == sum(box.face_segments(f).shape[0] for f in
-                                     ("outflow", "side_xmax", "side_ymin", "side_ymax"))
-    fill = one(deck, L.InitialVolumeFractionGeometry)
-    (c,) = fill.containers
-    assert c.conttyp == 3 and c.zcos == 1.0 and c.z0 < box.bounds_m[2][0]
-    assert np.allclose([c.vx, c.vy, c.vz], v, rtol=1e-15)
+                                     ("side_xmax", "side_ymin", "side_ymax"))
+    outflow = next(p for p in deck.find(L.Part) if p.pid == IDS["part_air_outflow"])
+    assert next(k for k in deck.find(L.SectionSolid) if k.secid == outflow.secid).aet == 3
+    amb = one(deck, L.BoundaryAmbientEos)
+    assert amb.pid == outflow.pid
+    e0 = next(c for c in deck.find(L.DefineCurve) if c.lcid == amb.lc1)
+    assert e0.o1 == pytest.approx(cfg.flow.pressure_pa / 0.4, rel=1e-15)
+    solids = one(deck, L.ElementSolid)
+    nx, ny, _ = box.shape
+    assert np.all(solids.pid[-nx * ny:] == outflow.pid)
+    assert np.all(solids.pid[:-nx * ny] == PART_IDS["air"])
+    # ramped inflow: the air starts at rest, so there is no fill velocity
+    assert not deck.find(L.InitialVolumeFractionGeometry)
     assert not deck.find(L.LoadBodyZ) and not deck.find(L.PartInertia)
     assert PART_IDS["payload"] not in {p.pid for p in deck.find(L.Part)}
     one(deck, L.DatabaseSpcforc)
+
+
+def test_legacy_set_up_stays_selectable():
+    cfg = tiny_case(flow__angle_of_attack_rad=0.2, run__inflow_ramp_s=0.0,
+                    solver__outflow="non_reflecting")
+    box = tiny_air_box()
+    deck = build_deck(cfg, tiny_structure(), box)
+    v = cfg.flow.speed_m_s * np.array([math.sin(0.2), 0.0, math.cos(0.2)])
+    (c,) = one(deck, L.InitialVolumeFractionGeometry).containers
+    assert c.conttyp == 3 and c.zcos == 1.0 and c.z0 < box.bounds_m[2][0]
+    assert np.allclose([c.vx, c.vy, c.vz], v, rtol=1e-15)
+    assert "outflow" in deck.info["boundaries"]["nonreflecting_faces"]
+    assert not deck.find(L.BoundaryAmbientEos)
+    for m in deck.find(L.BoundaryPrescribedMotionSet):
+        curve = next(k for k in deck.find(L.DefineCurve) if k.lcid == m.lcid)
+        assert curve.o1.tolist() == [v[m.dof - 1]] * 2 and m.sf == 1.0
+    assert L.check_deck(deck, deck.render()).ok
+
+
+def test_ambient_inflow_layer_holds_the_inlet():
+    cfg = tiny_case(flow__angle_of_attack_rad=0.2, solver__inflow="ambient")
+    box, s = tiny_air_box(), tiny_structure()
+    deck = build_deck(cfg, s, box)
+    parts = {p.pid: p for p in deck.find(L.Part)}
+    aet = {k.secid: k.aet for k in deck.find(L.SectionSolid)}
+    assert aet[parts[IDS["part_air_inflow"]].secid] == 4
+    assert aet[parts[IDS["part_air_outflow"]].secid] == 3
+    assert {a.pid for a in deck.find(L.BoundaryAmbientEos)} == {IDS["part_air_inflow"],
+                                                              IDS["part_air_outflow"]}
+    pid = one(deck, L.ElementSolid).pid.reshape(box.shape[::-1])
+    assert np.all(pid[0] == IDS["part_air_inflow"])          # the -Z layer
+    assert np.all(pid[:, :, 0] == IDS["part_air_inflow"])    # the -X layer (inclined wind)
+    # every air part is in the one multi-material group, through the air part set
+    (g,) = one(deck, L.AleMultiMaterialGroup).groups
+    air_set = next(k for k in deck.find(L.SetPartList) if k.sid == g.sid)
+    assert g.idtype == 0 and sorted(air_set.parts) == [6, 8, 9]
+    inflow = next(k for k in deck.find(L.SetNodeList) if k.sid == IDS["node_set_inflow"])
+    layer = box.cells()[pid.ravel() == IDS["part_air_inflow"]]
+    assert np.array_equal(inflow.nodes - s.n_nodes - 1, np.unique(layer))
+    assert L.check_deck(deck, deck.render()).ok
+
+
+def test_air_hourglass_bulk_viscosity_and_no_shell_sorting(im):
+    cfg, deck = im
+    hg = one(deck, L.Hourglass)
+    assert (hg.ihq, hg.qm) == (cfg.solver.air_hourglass_type,
+                               cfg.solver.air_hourglass_coefficient)
+    for p in deck.find(L.Part):
+        if p.pid in (PART_IDS["air"], IDS["part_air_outflow"]):
+            assert p.hgid == hg.hgid
+        else:
+            assert p.hgid is None
+    bv = one(deck, L.ControlBulkViscosity)
+    assert (bv.q1, bv.q2, bv.type) == (1.5, 0.06, 1)
+    assert not deck.find(L.ControlShell)                      # ESORT off
+
+
+def test_finite_mass_gravity_follows_the_flight_path():
+    g = tiny_case().flow.gravity_m_s2
+    for a in (0.0, math.radians(10), math.radians(-25)):
+        cfg = tiny_case("finite_mass", flow__angle_of_attack_rad=a)
+        deck = build_deck(cfg, tiny_structure(payload=True), tiny_air_box())
+        curves = {c.lcid: c for c in deck.find(L.DefineCurve)}
+        acc = np.zeros(3)
+        for cls, axis in ((L.LoadBodyX, 0), (L.LoadBodyZ, 2)):
+            for kw in deck.find(cls):
+                acc[axis] -= kw.sf * curves[kw.lcid].o1[0]   # positive value pushes to -axis
+        # along the structure's velocity -(sin a, 0, cos a), magnitude g
+        assert np.allclose(acc, -g * np.array([math.sin(a), 0.0, math.cos(a)]), atol=1e-12)
+        assert bool(deck.find(L.LoadBodyX)) == (a != 0.0)
+        assert deck.info["boundaries"]["gravity_m_s2"] == pytest.approx(acc.tolist())
 
 
 def test_negative_angle_enters_through_the_other_side():
@@ -118,7 +206,7 @@ def test_finite_mass_payload_gravity_and_moving_mesh(fm):
     assert sorted(structure.parts) == [1, 2, 3, 4, 5]           # no air
     body = one(deck, L.LoadBodyZ)
     g = next(c for c in deck.find(L.DefineCurve) if c.lcid == body.lcid)
-    assert np.all(g.o1 == cfg.flow.gravity_m_s2) and g.a1[-1] > cfg.run.end_time_s
+    assert np.all(g.o1 == cfg.flow.gravity_m_s2 * math.cos(a)) and g.a1[-1] > cfg.run.end_time_s
     assert one(deck, L.LoadBodyParts).psid == structure.sid
     ale = one(deck, L.AleReferenceSystemGroup)
     assert (ale.prtype, ale.bctran, ale.bcexp, ale.bcrot) == (4, 0, 7, 7)
@@ -161,11 +249,11 @@ def test_common_canopy_air_coupling(im):
     cable = deck.find(L.SectionBeam)[0]
     assert cable.elform == 6 and cable.ca == cfg.lines.cross_section_area_m2
     assert deck.find(L.MatCableDiscreteBeam)[0].e == cfg.lines.youngs_modulus_pa
-    solid = one(deck, L.SectionSolid)
-    assert solid.elform == 11
+    assert {k.elform for k in deck.find(L.SectionSolid)} == {11}
     air = next(p for p in deck.find(L.Part) if p.pid == PART_IDS["air"])
     assert air.eosid == one(deck, L.EosLinearPolynomial).eosid
-    assert [g.sid for g in one(deck, L.AleMultiMaterialGroup).groups] == [air.pid]
+    assert [g.sid for g in one(deck, L.AleMultiMaterialGroup).groups] == [
+        IDS["part_set_air"]]
     clis = one(deck, L.ConstrainedLagrangeInSolid)
     assert (clis.ctype, clis.direc, clis.ileak, clis.alesid, clis.ipenchk) == (4, 2, 2, 6, 1)
     assert clis.coupid is None and clis.nquad == deck.info["coupling_nquad"] >= 2
@@ -174,7 +262,6 @@ def test_common_canopy_air_coupling(im):
     ale = one(deck, L.ControlAle)
     assert (ale.meth, ale.dct, ale.afac, ale.pref) == (2, -1, -1.0, cfg.flow.pressure_pa)
     assert one(deck, L.ControlTimestep).tssfac == cfg.solver.timestep_scale_factor
-    assert one(deck, L.ControlShell).esort == 1          # the tiny disk has a triangle
     assert one(deck, L.ContactAutomaticSingleSurface).sst == cfg.mesh.contact_thickness_m
 
 
@@ -199,7 +286,12 @@ def test_outputs_and_run_options(fm):
     d3 = one(deck, L.DatabaseBinaryD3plot)
     air_set = next(k for k in deck.find(L.SetPartList) if k.sid == d3.psetid)
     assert air_set.parts.tolist() == [PART_IDS["air"]]
-    assert d3.dt == cfg.run.d3plot_interval_s
+    assert d3.dt == cfg.run.d3plot_interval_s == 0.002
+    part = one(deck, L.DatabaseBinaryD3part)                 # the air, coarser
+    assert part.psetid == d3.psetid and part.dt == cfg.run.air_output_interval_s > d3.dt
+    dump = one(deck, L.DatabaseBinaryD3dump)
+    dt = deck.info["cost"]["timestep_s"]
+    assert dump.cycl == round(cfg.run.restart_interval_s / dt)
     fsi = one(deck, L.DatabaseFsi)
     assert fsi.surfaces[0].sidtype == 0 and fsi.binary == 3
     for cls in (L.DatabaseGlstat, L.DatabaseMatsum, L.DatabaseNodout, L.DatabaseElout,

@@ -16,7 +16,8 @@ from .conftest import tiny_air_box, tiny_case, tiny_structure
 
 @pytest.fixture
 def deck() -> L.Deck:
-    return build_deck(tiny_case(), tiny_structure(), tiny_air_box())
+    # the fill-velocity start (no ramp) keeps *INITIAL_VOLUME_FRACTION_GEOMETRY in the deck
+    return build_deck(tiny_case(run__inflow_ramp_s=0.0), tiny_structure(), tiny_air_box())
 
 
 def replace_first(deck: L.Deck, cls, **changes) -> None:
@@ -35,7 +36,8 @@ def errors(deck: L.Deck) -> tuple[str, ...]:
 def test_built_decks_pass(deck):
     report = L.check_deck(deck, deck.render())
     assert report.ok, report.errors
-    assert report.counts["part"] == 5 and report.counts["ammg"] == 1
+    # disk, band, tapes, lines, air and the ambient outflow layer; one material group
+    assert report.counts["part"] == 6 and report.counts["ammg"] == 1
     fm = build_deck(tiny_case("finite_mass"), tiny_structure(payload=True), tiny_air_box())
     assert L.check_deck(fm, fm.render()).ok
 
@@ -103,3 +105,27 @@ def test_report_raises_with_every_problem(deck):
     replace_first(deck, L.Part, mid=99)
     with pytest.raises(WriteError, match=r"failed the referential-integrity check \(1 "):
         L.check_deck(deck).raise_if_failed()
+
+
+def test_zero_in_a_default_meaning_field_is_refused(deck):
+    # SF = 0 of *BOUNDARY_PRESCRIBED_MOTION_SET is read as SF = 1.0 (the zero-velocity
+    # component would move at 1 x curve): refused
+    replace_first(deck, L.BoundaryPrescribedMotionSet, sf=0.0)
+    replace_first(deck, L.ControlTimestep, tssfac=0.0)
+    e = errors(deck)
+    assert any("*BOUNDARY_PRESCRIBED_MOTION_SET field 'sf' is 0" in s and "default 1.0" in s
+               for s in e)
+    assert any("*CONTROL_TIMESTEP field 'tssfac' is 0" in s and "default 0.9" in s
+               for s in e)
+    # blank (None) is the default and allowed; a field where 0 is a real zero is allowed
+    replace_first(deck, L.BoundaryPrescribedMotionSet, sf=None)
+    replace_first(deck, L.ControlTimestep, tssfac=0.67)
+    replace_first(deck, L.ConstrainedLagrangeInSolid, start=0.0)
+    assert errors(deck) == ()
+
+
+def test_release_rule_of_the_checker(deck):
+    assert L.check_deck(deck, release="R13.1").ok
+    e = L.check_deck(deck, release="R9.3").errors
+    assert any("*CONTROL_ALE card 4 (OPTIMPP) exists from LS-DYNA R10.1" in s for s in e)
+    assert any("OVERLAP" in s and "R12.0" in s for s in e)

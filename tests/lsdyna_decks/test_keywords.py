@@ -92,13 +92,13 @@ def test_volume_fraction_container_card_by_conttyp(conttyp, extra, first):
     assert float(got[2][50:60]) == 30.0
 
 
-def test_clis_plain_has_no_id_line_and_id_form_has_one():
+def test_clis_plain_has_no_id_line_and_title_form_has_one():
     base = dict(lstrsid=1, alesid=6, lstrstyp=0, alestyp=1, nquad=3, ctype=4, direc=2)
     plain = lines(L.ConstrainedLagrangeInSolid(**base))
     assert plain[0] == "*CONSTRAINED_LAGRANGE_IN_SOLID" and len(plain) == 5
     assert [int(plain[1][i:i + 10]) for i in range(0, 70, 10)] == [1, 6, 0, 1, 3, 4, 2]
     with_id = lines(L.ConstrainedLagrangeInSolid(coupid=9, title="canopy-air", **base))
-    assert with_id[0] == "*CONSTRAINED_LAGRANGE_IN_SOLID_ID" and len(with_id) == 6
+    assert with_id[0] == "*CONSTRAINED_LAGRANGE_IN_SOLID_TITLE" and len(with_id) == 6
     assert int(with_id[1][:10]) == 9 and with_id[1][10:].strip() == "canopy-air"
     assert with_id[2:] == plain[1:]
     porous = lines(L.ConstrainedLagrangeInSolid(**{**base, "ctype": 11}, a1=1.0))
@@ -144,3 +144,27 @@ def test_element_solid_one_line_and_long_two_line_forms():
     long = lines(kw, long_format=True)
     assert len(long) == 5 and len(long[1]) == 40 and len(long[2]) == 160
     assert [int(long[4][i:i + 20]) for i in range(0, 160, 20)] == list(range(9, 17))
+
+
+@pytest.mark.parametrize(("conttyp", "extra", "columns"), [
+    # CONTTYP 1: SID STYPE NORMDIR XOFFSET ICUT (XOFFSET field 4, ICUT field 5)
+    (1, dict(sid=3, stype=1, normdir=2, xoffset=0.004, icut=1),
+     [(0, int, 3), (10, int, 1), (20, int, 2), (30, float, 0.004), (40, int, 1)]),
+    # CONTTYP 2: SGSID NORMDIR XOFFSET ICUT (XOFFSET field 3, not 4)
+    (2, dict(sgsid=5, normdir=1, xoffset=-0.002, icut=1),
+     [(0, int, 5), (10, int, 1), (20, float, -0.002), (30, int, 1)]),
+])
+def test_volume_fraction_container_layouts_of_conttyp_1_and_2(conttyp, extra, columns):
+    c = L.VolumeFractionContainer(conttyp=conttyp, fammg=1, **extra)
+    card = lines(L.InitialVolumeFractionGeometry(fmsid=6, fmidtyp=1, bammg=1,
+                                                 containers=(c,)))[3]
+    for col, kind, want in columns:
+        assert kind(card[col:col + 10]) == want, (conttyp, col)
+    assert len(card.rstrip()) == columns[-1][0] + 10          # nothing after the last field
+
+
+def test_cross_section_set_hsid_is_a_solid_set_and_ssid_a_shell_set():
+    fields = {f.name: f for f in L.DatabaseCrossSectionSet.cards[0].fields}
+    assert fields["hsid"].ref == "solid_set" and fields["ssid"].ref == "shell_set"
+    card = lines(L.DatabaseCrossSectionSet(nsid=1, hsid=2, bsid=3, ssid=4))[1]
+    assert [int(card[i:i + 10]) for i in range(0, 40, 10)] == [1, 2, 3, 4]

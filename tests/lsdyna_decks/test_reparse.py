@@ -39,7 +39,9 @@ PYDYNA_CHECKED = (
     L.BoundaryNonReflecting, L.LoadBodyZ, L.LoadBodyParts, L.InitialVelocityGeneration,
     L.ConstrainedExtraNodesSet, L.DatabaseBinaryD3plot, L.DatabaseGlstat, L.DatabaseMatsum,
     L.DatabaseNodout, L.DatabaseSpcforc, L.DatabaseRbdout, L.DatabaseSecforc,
-    L.DatabaseElout, L.DatabaseSbtout,
+    L.DatabaseElout, L.DatabaseSbtout, L.Hourglass, L.ControlBulkViscosity,
+    L.BoundaryAmbientEos, L.DatabaseBinaryD3part, L.DatabaseBinaryD3dump, L.LoadBodyX,
+    L.DatabaseCrossSectionSet,
 )
 #: Where PyDyna's attribute names differ (it calls PRCA "prab", a heading "title").
 PYDYNA_NAMES = {("*MAT_FABRIC", "prca"): "prab", ("*PART_INERTIA", "heading"): "title"}

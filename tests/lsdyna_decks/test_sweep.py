@@ -108,9 +108,14 @@ def test_both_kinds_use_the_same_air_mesh(sweep_dir):
     for c in result.cases:
         body = (out / c.case_id / "air.k").read_bytes().split(b"*KEYWORD", 1)[1]
         by_speed.setdefault(c.case_id.split("_v")[1], set()).add(body)
-    # the infinite-mass deck differs only in its boundary sets, after the mesh
+    # the infinite-mass deck differs only in its boundary sets (after the mesh) and in the
+    # part id of its ambient outflow layer: same nodes, same element ids and connectivity
     for bodies in by_speed.values():
-        meshes = {b.split(b"*SET_", 1)[0] for b in bodies}
+        meshes = set()
+        for b in bodies:
+            mesh = b.split(b"*SET_", 1)[0].decode()
+            meshes.add("\n".join(ln[:8] + ln[16:] if ln[:1] == " " and len(ln) == 80
+                                 else ln for ln in mesh.splitlines()))
         assert len(bodies) == 2 and len(meshes) == 1
 
 

@@ -99,6 +99,9 @@ def test_builders_convert_every_dimension_once(name):
     assert pi.ixx * us.scale("inertia") == pytest.approx(
         200.0 * (3 * 0.15**2 + 0.8**2) / 12, rel=1e-12)
     motion = [k for k in im.find(L.BoundaryPrescribedMotionSet) if k.dof == 3]
-    assert motion[0].sf * us.scale("velocity") == pytest.approx(28.6, rel=1e-12)
+    inflow = next(c for c in im.find(L.DefineCurve) if c.lcid == motion[0].lcid)
+    assert motion[0].sf == 1.0
+    assert inflow.o1[-1] * us.scale("velocity") == pytest.approx(28.6, rel=1e-12)
+    assert inflow.a1[1] * us.scale("time") == pytest.approx(0.01, rel=1e-12)   # the ramp
     node = im.find(L.Node)[0]
     assert np.allclose(node.xyz * length, tiny_structure().points_m, rtol=0, atol=1e-15)

@@ -39,7 +39,7 @@ SECTIONS: dict[str, type] = {
                 FlowSection, MeshSection, AirBoxSection, RunSection, SolverSection,
                 HpcSection, InflationSection, DescentSection)
 }
-_KIND_TAGS = {"infinite_mass": "im", "finite_mass": "fm"}
+_KIND_TAGS = {"infinite_mass": "im", "finite_mass": "fm", "empty_tunnel": "et"}
 #: Short tags for frequently swept parameters in case ids.
 _ID_TAGS = {"flow.speed_m_s": "v", "flow.angle_of_attack_rad": "a", "payload.mass_kg": "m"}
 

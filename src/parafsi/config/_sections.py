@@ -42,7 +42,11 @@ __all__ = [
 
 #: Deck unit systems parafsi can write (mass-length-time).
 UNIT_SYSTEMS = ("kg-m-s", "t-mm-s", "kg-mm-ms")
-CASE_KINDS = ("infinite_mass", "finite_mass")
+CASE_KINDS = ("infinite_mass", "finite_mass", "empty_tunnel")
+#: LS-DYNA releases a deck can target (solver.release); the keyword/card/field table of
+#: parafsi.lsdyna_decks.releases says what each one lacks.
+LSDYNA_RELEASES = ("R9.3", "R10.1", "R10.2", "R11.1", "R11.2", "R12.0", "R12.1", "R13.0",
+                   "R13.1", "R14.0", "R14.1", "R15.0")
 #: D0 of the seed paper's parachute, its Table 1 [m].
 SEED_NOMINAL_DIAMETER_M = 2.72
 
@@ -54,8 +58,10 @@ class CaseSection(Section):
     table: ClassVar[str] = "case"
     name: str = param("paper_dgb", rule="text", doc="Case (or sweep) name; prefix of case ids.")
     kind: str = param("infinite_mass", choices=CASE_KINDS,
-                      doc="infinite_mass (wind tunnel, confluence fixed) or finite_mass "
-                          "(airdrop, payload free, gravity on).")
+                      doc="infinite_mass (wind tunnel, confluence fixed), finite_mass "
+                          "(airdrop, payload free, gravity on) or empty_tunnel (the "
+                          "infinite-mass air box without the structure, a flow check run "
+                          "for run.empty_tunnel_end_time_s).")
     unit_system: str = param("kg-m-s", choices=UNIT_SYSTEMS,
                              doc="Unit system of the LS-DYNA deck (SI inside parafsi).")
     case_id: str | None = param(None, rule="optional_text",
@@ -290,7 +296,24 @@ class RunSection(Section):
 
     table: ClassVar[str] = "run"
     end_time_s: float = param(1.0, unit="s", rule="positive", doc="Termination time.")
-    d3plot_interval_s: float = param(0.01, unit="s", rule="positive", doc="d3plot interval.")
+    d3plot_interval_s: float = param(0.002, unit="s", rule="positive",
+                                     doc="d3plot interval of the structure (2 ms: about "
+                                         "250 frames over a 0.5 s inflation).")
+    air_output_interval_s: float = param(0.02, unit="s", rule="positive",
+                                         doc="*DATABASE_BINARY_D3PART interval of the air "
+                                             "part (fill, inflow, leakage); the air is "
+                                             "left out of d3plot, except in empty_tunnel "
+                                             "decks.")
+    inflow_ramp_s: float = param(0.01, unit="s", rule="nonnegative",
+                                 doc="Infinite mass: the inflow velocity ramps linearly from "
+                                     "0 over this time (air at rest at t = 0); 0 = the box "
+                                     "starts at the free-stream velocity.")
+    restart_interval_s: float = param(0.1, unit="s", rule="positive",
+                                      doc="Restart dump (*DATABASE_BINARY_D3DUMP) interval, "
+                                          "converted to cycles with the expected time "
+                                          "step.")
+    empty_tunnel_end_time_s: float = param(0.1, unit="s", rule="positive",
+                                           doc="ENDTIM of an empty_tunnel deck.")
     history_interval_s: float = param(0.001, unit="s", rule="positive",
                                       doc="ASCII/binout history interval (also dbfsi).")
     history_files: str = param("both", choices=("both", "binout", "ascii"),
@@ -313,9 +336,26 @@ class SolverSection(Section):
     ncpu: int = param(2, minimum=1, doc="ncpu= of run_local.sh (SMP threads or, with a "
                                         "launcher, MPP ranks).")
     memory: str = param("200m", rule="text", doc="LS-DYNA memory= words, e.g. 200m.")
+    memory2: str | None = param(None, rule="optional_text",
+                                doc="LS-DYNA memory2= words (MPP and hybrid: memory of every "
+                                    "rank but the first, which decomposes with memory=); "
+                                    "not written when omitted.")
+    parallel: str = param("mpp", choices=("mpp", "hybrid", "smp"),
+                          doc="How LS-DYNA runs: mpp (MPI ranks, no ncpu=), hybrid (ranks x "
+                              "OpenMP threads, ncpu=-threads) or smp (one process, "
+                              "ncpu=threads, no MPI launcher).")
+    threads: int = param(1, minimum=1,
+                         doc="run_local.sh: OpenMP threads per rank (hybrid) or SMP threads "
+                             "(smp); the Slurm script uses hpc.cpus_per_task.")
+    release: str = param("R13.1", choices=LSDYNA_RELEASES,
+                         doc="LS-DYNA release the deck targets: cards and fields it lacks "
+                             "are left out or refused (docs/lsdyna_decks.md, release "
+                             "table). R13.1: the oldest release a public ALE/airbag deck "
+                             "was seen running on with every feature parafsi writes.")
     launcher: str | None = param(None, rule="optional_text",
-                                 doc="Prefix of the solver command in run_local.sh, e.g. "
-                                     "'mpirun -np 2' for an MPP executable.")
+                                 doc="MPI launcher of run_local.sh for mpp/hybrid, e.g. "
+                                     "'mpirun -np 2'; default 'mpirun -np <ncpu>'. Not used "
+                                     "for smp.")
     timestep_scale_factor: float = param(0.67, low=0.05, high=1.0,
                                          doc="TSSFAC, below the 0.9 default for ALE FSI "
                                              "(0.6-0.8; lsdyna_decks.md 2.1 and 3.4).")
@@ -355,6 +395,28 @@ class SolverSection(Section):
                                doc="Canopy self-contact (*CONTACT_AUTOMATIC_SINGLE_SURFACE, "
                                    "SOFT 2, IGNORE 1, thickness mesh.contact_thickness_m; "
                                    "lsdyna_decks.md 6).")
+    inflow: str = param("prescribed_velocity", choices=("prescribed_velocity", "ambient"),
+                        doc="Infinite-mass inlet: prescribed_velocity (inflow-face nodes "
+                            "follow the ramped free stream) or ambient (an AET 4 layer held "
+                            "at the ambient state by *BOUNDARY_AMBIENT_EOS, its nodes moving "
+                            "with the ramped free stream).")
+    outflow: str = param("ambient", choices=("ambient", "non_reflecting"),
+                         doc="Infinite-mass outlet: ambient (an AET 3 pressure-outflow layer "
+                             "held at the ambient state) or non_reflecting (the former "
+                             "*BOUNDARY_NON_REFLECTING face).")
+    air_hourglass_type: int = param(1, minimum=1,
+                                    doc="*HOURGLASS IHQ of the air part (1: viscous, the "
+                                        "one-point ALE element's standard form).")
+    air_hourglass_coefficient: float = param(1.0e-6, rule="positive",
+                                             doc="*HOURGLASS QM of the air part: small, so "
+                                                 "that hourglass forces do not damp the "
+                                                 "flow (see docs/lsdyna_decks.md).")
+    bulk_viscosity_q1: float = param(1.5, rule="positive",
+                                     doc="*CONTROL_BULK_VISCOSITY Q1 (quadratic), the "
+                                         "manual's 1.5 written explicitly.")
+    bulk_viscosity_q2: float = param(0.06, rule="positive",
+                                     doc="*CONTROL_BULK_VISCOSITY Q2 (linear), the manual's "
+                                         "0.06 written explicitly.")
     air_viscosity_pa_s: float = param(0.0, unit="Pa s", rule="nonnegative",
                                       doc="MAT_NULL MU; 0 = inviscid (most LS-DYNA parachute "
                                           "work, lsdyna_decks.md 2.3); air is 1.8e-5.")
@@ -366,6 +428,7 @@ class SolverSection(Section):
         _int_choice(self, "coupling_direction", (1, 2, 3))
         _int_choice(self, "coupling_ileak", (0, 1, 2))
         _pattern(self, "memory", r"[0-9]+[kmgKMG]?", "LS-DYNA words like 200m or 20000000")
+        _pattern(self, "memory2", r"[0-9]+[kmgKMG]?", "LS-DYNA words like 200m or 20000000")
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -375,7 +438,12 @@ class HpcSection(Section):
     table: ClassVar[str] = "hpc"
     partition: str = param("compute", rule="text", doc="Slurm partition.")
     nodes: int = param(1, minimum=1, doc="Nodes per array task.")
-    ntasks: int = param(32, minimum=1, doc="MPI tasks per array task (also ncpu=).")
+    ntasks: int = param(32, minimum=1,
+                        doc="MPI ranks per array task (solver.parallel mpp or hybrid; smp "
+                            "runs one task).")
+    cpus_per_task: int = param(1, minimum=1,
+                               doc="Slurm --cpus-per-task: OpenMP threads per rank (hybrid, "
+                                   "ncpu=-N) or SMP threads (smp, ncpu=N); 1 for mpp.")
     time_limit: str = param("24:00:00", rule="text",
                             doc="Wall time per task ([D-]HH:MM:SS).")
     memory: str = param("64G", rule="text", doc="Memory per node (Slurm --mem, e.g. 64G).")

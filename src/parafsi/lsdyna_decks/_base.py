@@ -72,7 +72,7 @@ class Record:
 @dataclass(frozen=True, kw_only=True, slots=True)
 class Keyword(Record):
     """One LS-DYNA keyword. ``options`` are title suffixes added when their condition holds
-    (``("_ID", When("coupid", "given"))``)."""
+    (``("_TITLE", When("coupid", "given"))``)."""
 
     keyword: ClassVar[str] = ""
     options: ClassVar[tuple[tuple[str, When], ...]] = ()

@@ -38,7 +38,9 @@ from ..constants import GAMMA_AIR
 from ..meshing.model import PART_IDS, AirBoxMesh, StructureMesh
 from . import keywords as K
 from . import tables as T
+from .cost import estimate_cost
 from .deck import Deck
+from .releases import apply_release
 from .units import UnitSystem, unit_system
 
 __all__ = ["BUILDERS", "IDS", "build_deck", "build_finite_mass_deck",
@@ -53,16 +55,20 @@ AIR_FILE = "air.k"
 #: with the same id.
 IDS: Mapping[str, int] = MappingProxyType({
     **{f"part_{k}": v for k, v in PART_IDS.items()},
-    "part_riser": 7,
-    "eos_air": PART_IDS["air"],
+    "part_riser": 7, "part_air_outflow": 8, "part_air_inflow": 9,
+    "eos_air": PART_IDS["air"], "hourglass_air": PART_IDS["air"],
     "node_set_confluence": 1, "node_set_inflow": 2, "node_set_payload": 3,
     "part_set_canopy": 1, "part_set_air": 2, "part_set_structure": 3,
     "segment_set_nonreflecting": 1,
     "beam_set_line_ends": 1,
-    "curve_unit": 1, "curve_gravity": 2, "curve_line_force": 3, "curve_riser_force": 4,
+    "curve_gravity": 2, "curve_line_force": 3, "curve_riser_force": 4,
+    "curve_inflow_x": 5, "curve_inflow_y": 6, "curve_inflow_z": 7, "curve_gravity_x": 8,
+    "curve_ambient_energy": 9, "curve_ambient_volume": 10,
     "dbfsi_canopy": 1, "dbfsi_disk": 2, "dbfsi_band": 3,
     "cross_section_lines": 1,
 })
+#: SECTION_SOLID AET of the ambient layers: 3 pressure outflow, 4 pressure inflow.
+AET_OUTFLOW, AET_INFLOW = 3, 4
 #: Automatic NQUAD range: 2 (LS-DYNA's own default) to 6 (cost grows as NQUAD^2).
 NQUAD_RANGE = (2, 6)
 #: Payload rigid-body contact stiffness only (mass and inertia come from *PART_INERTIA):
@@ -168,6 +174,7 @@ class _Builder:
         self.us: UnitSystem = unit_system(cfg.case.unit_system)
         self.num = _Numbering(n_struct=structure.n_nodes, air_node_offset=structure.n_nodes)
         self.finite = cfg.case.kind == "finite_mass"
+        self.empty = cfg.case.kind == "empty_tunnel"
         self.binary = _BINARY[cfg.run.history_files]
         self.deck = Deck(title=f"parafsi {cfg.case.kind.replace('_', ' ')} inflation: "
                                f"{cfg.case_id}"[:80],
@@ -179,6 +186,11 @@ class _Builder:
     # unit conversion, once per value
     def u(self, value: float, dim: str) -> float:
         return self.us.to_deck(value, dim)
+
+    @property
+    def end_time_s(self) -> float:
+        return (self.cfg.run.empty_tunnel_end_time_s if self.empty
+                else self.cfg.run.end_time_s)
 
     @property
     def structure_parts(self) -> list[str]:
@@ -200,26 +212,31 @@ class _Builder:
             raise ParameterError(f"{self.cfg.case_id}: a finite_mass deck needs the payload "
                                  "in the structure mesh (build_structure_mesh(cfg) adds it "
                                  "for finite_mass cases).")
+        self.info["cost"] = estimate_cost(self.cfg, None if self.empty else self.s, self.box)
         self.controls()
-        self.canopy()
-        self.lines()
+        if not self.empty:
+            self.canopy()
+            self.lines()
         if self.finite:
             self.payload()
         self.air()
-        self.coupling()
+        if not self.empty:
+            self.coupling()
         self.mesh()
         if self.finite:
             self.finite_mass_conditions()
         else:
             self.infinite_mass_conditions()
         self.outputs()
+        self.info["release"] = {"target": self.cfg.solver.release,
+                                "left_out": apply_release(self.deck, self.cfg.solver.release)}
         self.deck.info.update(self.info)
         return self.deck
 
     def controls(self) -> None:
         cfg, d = self.cfg, self.deck
         sv = cfg.solver
-        d.add(K.ControlTermination(endtim=self.u(cfg.run.end_time_s, "time"),
+        d.add(K.ControlTermination(endtim=self.u(self.end_time_s, "time"),
                                    nosol=1 if cfg.run.initialization_only else None))
         dt2ms = (-self.u(sv.mass_scaling_timestep_s, "time") if sv.mass_scaling_timestep_s
                  else None)
@@ -227,9 +244,11 @@ class _Builder:
         d.add(K.ControlAle(dct=sv.ale_dct, nadv=1, meth=sv.ale_advection, afac=sv.ale_afac,
                            pref=self.u(cfg.flow.pressure_pa, "pressure"), optimpp=1))
         d.add(K.ControlEnergy(hgen=2, rwen=2, slnten=2, rylen=2))
-        if any(self.s.part(n).n_triangles for n in _canopy_parts(self.s)):
-            d.add(K.ControlShell(esort=1))
-        d.add(K.ControlMppDecompositionDistributeAleElements())
+        # no *CONTROL_SHELL: ESORT stays 0 (off), the membranes keep their formulation on
+        # degenerate quads; the mesher writes none in the canopy (docs/lsdyna_decks.md)
+        d.add(K.ControlBulkViscosity(q1=sv.bulk_viscosity_q1, q2=sv.bulk_viscosity_q2, type=1))
+        d.add(K.ControlMppDecompositionDistributeAleElements(overlap=None if self.empty
+                                                             else 1))
 
     def canopy(self) -> None:
         f = self.cfg.fabric
@@ -250,7 +269,7 @@ class _Builder:
                             gab=self.u(f.shear_modulus_pa, "pressure"),
                             cse=1.0 if f.compression_elimination else 0.0, damp=f.damping,
                             aopt=0.0, form=f.formulation, fvopt=0))
-        self.deck.add(T.SetPartList(title="canopy (disk, band)", sid=IDS["part_set_canopy"],
+        self.deck.add(T.SetPartList(title="canopy (disk and band)", sid=IDS["part_set_canopy"],
                                     parts=np.array([PART_IDS[n] for n in
                                                     _canopy_parts(self.s)])))
 
@@ -304,7 +323,7 @@ class _Builder:
         i_trans = m * (3.0 * r**2 + h**2) / 12.0      # about a diameter through the CG
         v = -self.cfg.flow.speed_m_s * _inflow_direction(self.cfg)
         self.deck.add(
-            K.PartInertia(heading="payload (rigid cylinder, PART_INERTIA)", pid=pid,
+            K.PartInertia(heading="payload (rigid cylinder with PART_INERTIA)", pid=pid,
                           secid=pid, mid=pid, xc=0.0, yc=0.0, zc=self.u(z_cg, "length"),
                           tm=self.u(m, "mass"), ixx=self.u(i_trans, "inertia"),
                           iyy=self.u(i_trans, "inertia"), izz=self.u(i_axis, "inertia"),
@@ -321,12 +340,46 @@ class _Builder:
                                 "inertia_kg_m2": {"ixx": i_trans, "iyy": i_trans,
                                                   "izz": i_axis}}
 
+    @property
+    def ambient_parts(self) -> dict[str, int]:
+        """Ambient air layers of this deck: name -> AET (infinite mass and empty tunnel)."""
+        if self.finite:
+            return {}
+        sv, out = self.cfg.solver, {}
+        if sv.outflow == "ambient":
+            out["air_outflow"] = AET_OUTFLOW
+        if sv.inflow == "ambient":
+            out["air_inflow"] = AET_INFLOW
+        return out
+
+    def air_cell_parts(self) -> NDArray[np.int64] | int:
+        """Part id of every air cell: the ambient layers (outflow face layer, inflow face
+        layers) get their own parts; a cell on both is an inflow cell."""
+        amb = self.ambient_parts
+        if not amb:
+            return PART_IDS["air"]
+        nx, ny, nz = self.box.shape
+        pid = np.full((nz, ny, nx), PART_IDS["air"], np.int64)
+        if "air_outflow" in amb:
+            pid[-1] = IDS["part_air_outflow"]
+        if "air_inflow" in amb:
+            for face in self._box_faces()[0]:
+                sel = {"inflow": (0, slice(None), slice(None)),
+                       "side_xmin": (slice(None), slice(None), 0),
+                       "side_xmax": (slice(None), slice(None), -1)}[face]
+                pid[sel] = IDS["part_air_inflow"]
+        return pid.ravel()
+
     def air(self) -> None:
-        fl, pid = self.cfg.flow, PART_IDS["air"]
+        fl, sv, pid = self.cfg.flow, self.cfg.solver, PART_IDS["air"]
         e0 = fl.pressure_pa / (GAMMA_AIR - 1.0)
+        hg = IDS["hourglass_air"]
+        self.deck.add(K.Hourglass(hgid=hg, ihq=sv.air_hourglass_type,
+                                  qm=sv.air_hourglass_coefficient))
+        air_parts = [pid, *(IDS[f"part_{n}"] for n in self.ambient_parts)]
         self.deck.add(
             K.Part(heading="air (multi-material ALE)", pid=pid, secid=pid, mid=pid,
-                   eosid=IDS["eos_air"]),
+                   eosid=IDS["eos_air"], hgid=hg),
             K.SectionSolid(secid=pid, elform=11),
             K.MatNull(mid=pid, ro=self.u(fl.density_kg_m3, "density"),
                       mu=(self.u(self.cfg.solver.air_viscosity_pa_s, "viscosity")
@@ -334,8 +387,26 @@ class _Builder:
             K.EosLinearPolynomial(eosid=IDS["eos_air"], c0=0.0, c1=0.0, c2=0.0, c3=0.0,
                                   c4=GAMMA_AIR - 1.0, c5=GAMMA_AIR - 1.0, c6=0.0,
                                   e0=self.u(e0, "pressure"), v0=1.0),
-            K.AleMultiMaterialGroup(groups=(K.AmmgEntry(sid=pid, idtype=1),)),
-            T.SetPartList(title="air", sid=IDS["part_set_air"], parts=np.array([pid])))
+            K.AleMultiMaterialGroup(groups=(K.AmmgEntry(sid=IDS["part_set_air"], idtype=0),)),
+            T.SetPartList(title="air (every air part)", sid=IDS["part_set_air"],
+                          parts=np.array(air_parts)))
+        for name, aet in self.ambient_parts.items():
+            apid = IDS[f"part_{name}"]
+            what = "pressure outflow" if aet == AET_OUTFLOW else "pressure inflow"
+            self.deck.add(
+                K.Part(heading=f"air ambient {what} layer (AET {aet})", pid=apid,
+                       secid=apid, mid=pid, eosid=IDS["eos_air"], hgid=hg),
+                K.SectionSolid(secid=apid, elform=11, aet=aet),
+                K.BoundaryAmbientEos(pid=apid, lc1=IDS["curve_ambient_energy"],
+                                     lc2=IDS["curve_ambient_volume"]))
+        if self.ambient_parts:
+            until = self.u(10.0 * self.end_time_s, "time")
+            self.deck.add(
+                T.DefineCurve.constant(IDS["curve_ambient_energy"], self.u(e0, "pressure"),
+                                       until=until, title="ambient internal energy per "
+                                                          "reference volume E0"),
+                T.DefineCurve.constant(IDS["curve_ambient_volume"], 1.0, until=until,
+                                       title="ambient relative volume (1: rho0)"))
 
     def coupling(self) -> None:
         sv = self.cfg.solver
@@ -354,6 +425,8 @@ class _Builder:
     # --- mesh (include files) -------------------------------------------------------------------
     def mesh(self) -> None:
         s, us, num = self.s, self.us, self.num
+        if self.empty:
+            return self._air_mesh(1)
         names = [n for n in s.part_names if n != "payload" or self.finite]
         used = np.unique(np.concatenate([s.part(n).cells.ravel() for n in names]))
         self.deck.add(T.Node(nid=num.struct_nodes(used),
@@ -385,13 +458,16 @@ class _Builder:
         self.deck.add(T.AirbagReferenceGeometry(
             nid=num.struct_nodes(canopy),
             xyz=us.to_deck_array(s.reference_points_m[canopy], "length")), file=STRUCTURE_FILE)
+        self._air_mesh(next_eid)
+
+    def _air_mesh(self, next_eid: int) -> None:
         # air box, written layer by layer would be possible; one block keeps the deck simple
-        box = self.box
+        box, num, us = self.box, self.num, self.us
         self.deck.add(T.Node(nid=num.air_nodes(np.arange(box.n_nodes)),
                              xyz=us.to_deck_array(box.points_m(), "length")), file=AIR_FILE)
         air_eids = np.arange(next_eid, next_eid + box.n_cells, dtype=np.int64)
         self.element_ids["air"] = air_eids[[0, -1]]
-        self.deck.add(T.ElementSolid(eid=air_eids, pid=PART_IDS["air"],
+        self.deck.add(T.ElementSolid(eid=air_eids, pid=self.air_cell_parts(),
                                      nodes=num.air_nodes(box.cells())), file=AIR_FILE)
         self.info["element_id_ranges"] = {k: [int(v[0]), int(v[-1])]
                                           for k, v in self.element_ids.items()}
@@ -417,37 +493,66 @@ class _Builder:
                                    nodes=self.num.air_nodes(seg)), file=AIR_FILE)
         self.deck.add(K.BoundaryNonReflecting(ssid=IDS["segment_set_nonreflecting"]))
 
-    def _unit_curve(self) -> None:
-        self.deck.add(T.DefineCurve.constant(IDS["curve_unit"], 1.0,
-                                             until=self.u(10.0 * self.cfg.run.end_time_s,
-                                                          "time"),
-                                             title="unit constant (scaled by SF)"))
+    def _inflow_curve(self, lcid: int, value: float, title: str) -> None:
+        """Curve ``lcid``: 0 -> ``value`` (deck units) over the ramp, then constant."""
+        ramp = self.u(self.cfg.run.inflow_ramp_s, "time")
+        until = self.u(10.0 * self.end_time_s, "time")
+        if ramp > 0:
+            a, o = np.array([0.0, ramp, until]), np.array([0.0, value, value])
+        else:
+            a, o = np.array([0.0, until]), np.array([value, value])
+        self.deck.add(T.DefineCurve(lcid=lcid, title=title, a1=a, o1=o))
+
+    def _inflow_nodes(self, inflow: list[str]) -> NDArray[np.int64]:
+        """Nodes whose velocity is prescribed: the inflow faces, or every node of the
+        ambient inflow layer."""
+        if "air_inflow" not in self.ambient_parts:
+            return np.unique(np.concatenate([self.box.face_nodes(f) for f in inflow]))
+        cells = self.box.cells()[self.air_cell_parts() == IDS["part_air_inflow"]]
+        return np.unique(cells)
 
     def infinite_mass_conditions(self) -> None:
         d, us = self.deck, self.us
         v = self.cfg.flow.speed_m_s * _inflow_direction(self.cfg)
-        self._confluence_set()
-        d.add(K.BoundarySpcSet(nsid=IDS["node_set_confluence"], dofx=1, dofy=1, dofz=1))
+        if not self.empty:
+            self._confluence_set()
+            d.add(K.BoundarySpcSet(nsid=IDS["node_set_confluence"], dofx=1, dofy=1, dofz=1))
         inflow, others = self._box_faces()
-        nodes = np.unique(np.concatenate([self.box.face_nodes(f) for f in inflow]))
-        d.add(T.SetNodeList(title="inflow faces: " + " ".join(inflow),
-                            sid=IDS["node_set_inflow"], nodes=self.num.air_nodes(nodes)),
+        d.add(T.SetNodeList(title="inflow: " + " ".join(inflow)
+                            + (" (ambient layer)" if "air_inflow" in self.ambient_parts
+                               else ""),
+                            sid=IDS["node_set_inflow"],
+                            nodes=self.num.air_nodes(self._inflow_nodes(inflow))),
               file=AIR_FILE)
-        self._unit_curve()
+        # one curve per component in deck velocity units, SF = 1: a zero component is a
+        # zero curve, never SF = 0 (LS-DYNA reads SF = 0 as its default 1.0)
+        ramp = self.cfg.run.inflow_ramp_s
         for dof, comp in zip((1, 2, 3), v, strict=True):
+            axis = "xyz"[dof - 1]
+            lcid = IDS[f"curve_inflow_{axis}"]
+            self._inflow_curve(lcid, us.to_deck(comp, "velocity"),
+                               f"inflow velocity {axis}" + (f" (ramp {ramp:g} s)" if ramp
+                                                            else ""))
             d.add(K.BoundaryPrescribedMotionSet(nsid=IDS["node_set_inflow"], dof=dof, vad=0,
-                                                lcid=IDS["curve_unit"],
-                                                sf=us.to_deck(comp, "velocity")))
-        self._nonreflecting(others)
-        self._fill_velocity(v)
-        self.info["boundaries"] = {"inflow_faces": inflow, "nonreflecting_faces": others}
+                                                lcid=lcid, sf=1.0))
+        if "air_outflow" in self.ambient_parts:
+            others = [f for f in others if f != "outflow"]
+        if others:
+            self._nonreflecting(others)
+        if ramp == 0:
+            self._fill_velocity(v)
+        self.info["boundaries"] = {
+            "inflow_faces": inflow, "nonreflecting_faces": others,
+            "inflow": self.cfg.solver.inflow,
+            "outflow": self.cfg.solver.outflow, "inflow_ramp_s": ramp,
+            "initial_air_velocity_m_s": (v.tolist() if ramp == 0 else [0.0, 0.0, 0.0])}
 
     def _fill_velocity(self, v: NDArray[np.float64]) -> None:
         """Plane container below the box (normal +Z, head side = the whole box) giving the air
         the free-stream velocity at t = 0."""
         z0 = self.box.bounds_m[2][0] - float(np.diff(self.box.z_m[:2])[0])
         self.deck.add(K.InitialVolumeFractionGeometry(
-            fmsid=PART_IDS["air"], fmidtyp=1, bammg=1,
+            fmsid=IDS["part_set_air"], fmidtyp=0, bammg=1,
             containers=(K.VolumeFractionContainer(
                 conttyp=3, fillopt=0, fammg=1, vx=self.u(v[0], "velocity"),
                 vy=self.u(v[1], "velocity"), vz=self.u(v[2], "velocity"), x0=0.0, y0=0.0,
@@ -457,18 +562,27 @@ class _Builder:
         d, cfg = self.deck, self.cfg
         self._confluence_set()
         structure = [PART_IDS.get(n, IDS["part_riser"]) for n in self.structure_parts]
-        d.add(T.SetPartList(title="structure (gravity, initial velocity)",
+        d.add(T.SetPartList(title="structure (gravity and initial velocity)",
                             sid=IDS["part_set_structure"], parts=np.array(structure)))
         v = -cfg.flow.speed_m_s * _inflow_direction(cfg)
         d.add(K.InitialVelocityGeneration(id=IDS["part_set_structure"], styp=1,
                                           vx=self.u(v[0], "velocity"), vy=0.0,
                                           vz=self.u(v[2], "velocity")))
-        d.add(T.DefineCurve.constant(IDS["curve_gravity"],
-                                     self.u(cfg.flow.gravity_m_s2, "acceleration"),
-                                     until=self.u(10.0 * cfg.run.end_time_s, "time"),
-                                     title="gravity (positive: body force toward -Z)"),
-              K.LoadBodyZ(lcid=IDS["curve_gravity"], sf=1.0),
-              K.LoadBodyParts(psid=IDS["part_set_structure"]))
+        # gravity along the flight path (the structure falls along -(sin a, 0, cos a)), not
+        # along the tilted canopy axis; a positive base acceleration pushes toward -axis
+        g_dir = _inflow_direction(cfg)
+        until = self.u(10.0 * cfg.run.end_time_s, "time")
+        for axis, lcid, kw in ((0, IDS["curve_gravity_x"], K.LoadBodyX),
+                               (2, IDS["curve_gravity"], K.LoadBodyZ)):
+            comp = cfg.flow.gravity_m_s2 * g_dir[axis]
+            if abs(g_dir[axis]) <= _INFLOW_TOL or comp == 0.0:
+                continue
+            name = "XZ"[axis // 2]
+            d.add(T.DefineCurve.constant(lcid, self.u(comp, "acceleration"), until=until,
+                                         title=f"gravity {name} component (positive: body "
+                                               f"force toward -{name})"),
+                  kw(lcid=lcid, sf=1.0))
+        d.add(K.LoadBodyParts(psid=IDS["part_set_structure"]))
         z_cg = -(cfg.payload.riser_length_m + 0.5 * cfg.payload.height_m)
         d.add(K.AleReferenceSystemGroup(sid=IDS["part_set_air"], stype=0, prtype=4,
                                         prid=IDS["node_set_payload"], bctran=0, bcexp=7,
@@ -476,13 +590,27 @@ class _Builder:
         faces = ["inflow", "outflow", "side_xmin", "side_xmax", "side_ymin", "side_ymax"]
         self._nonreflecting(faces)
         self.info["boundaries"] = {"inflow_faces": [], "nonreflecting_faces": faces,
-                                   "initial_structure_velocity_m_s": v.tolist()}
+                                   "initial_structure_velocity_m_s": v.tolist(),
+                                   "gravity_m_s2": (-cfg.flow.gravity_m_s2
+                                                    * g_dir).tolist()}
 
     # --- output -------------------------------------------------------------------------------
     def outputs(self) -> None:
         cfg, d, b = self.cfg, self.deck, self.binary
         dt = self.u(cfg.run.history_interval_s, "time")
+        cycles = max(1, round(cfg.run.restart_interval_s / self.info["cost"]["timestep_s"]))
+        d.add(K.DatabaseBinaryD3dump(cycl=float(cycles)))
+        self.info["restart"] = {"d3dump_cycles": cycles,
+                                "interval_s": cycles * self.info["cost"]["timestep_s"]}
+        if self.empty:
+            # air only: the air is in d3plot, every d3plot interval
+            d.add(K.DatabaseBinaryD3plot(dt=self.u(cfg.run.d3plot_interval_s, "time")),
+                  K.DatabaseGlstat(dt=dt, binary=b), K.DatabaseMatsum(dt=dt, binary=b))
+            self.info["output"] = {"air_in_d3plot": True, "binary": b}
+            return
         d.add(K.DatabaseBinaryD3plot(dt=self.u(cfg.run.d3plot_interval_s, "time"),
+                                     psetid=IDS["part_set_air"]),
+              K.DatabaseBinaryD3part(dt=self.u(cfg.run.air_output_interval_s, "time"),
                                      psetid=IDS["part_set_air"]))
         surfaces = [K.FsiSurface(dbfsi_id=IDS["dbfsi_canopy"], sid=IDS["part_set_canopy"],
                                  sidtype=0, ndsetid=IDS["node_set_confluence"])]
@@ -519,6 +647,7 @@ class _Builder:
             if cfg.lines.model == "cable" else ("rbdout/sbtout" if self.finite
                                                  else "spcforc"),
             "binary": b,
+            "air_in_d3plot": False, "air_in_d3part": True,
         }
 
 

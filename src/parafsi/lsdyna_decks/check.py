@@ -13,7 +13,11 @@ defines (``Field(defines="part")``) or references (``Field(ref="curve")`` or a
   *ALE_MULTI-MATERIAL_GROUP entry, and BAMMG/FAMMG lie in 1..number of groups;
 * the structure/ALE sides of each *CONSTRAINED_LAGRANGE_IN_SOLID are Lagrangian shells and
   ALE solids;
-* no line is longer than 80 columns (160 in long format); every *INCLUDE file exists.
+* no line is longer than 80 columns (160 in long format); every *INCLUDE file exists;
+* no field whose blank means a non-zero default (``Field(zero_default=...)``: SF, SFA/SFO,
+  TSSFAC, PFAC, ...) is written as 0: a fixed-format reader takes 0 like a blank, so such a
+  0 silently becomes the default (an inflow component of 0 m/s with SF = 0 moves at
+  1 x curve). Write blank for the default, a non-zero value (or a zero curve) otherwise.
 
 Blank and 0 references mean "none"; negative values (curve-or-value flags) are skipped.
 """
@@ -190,7 +194,8 @@ def _namespace(f: Field | IdList, record: Any, attr: str) -> str | None:
 
 
 def check_deck(deck: Deck, rendered: RenderedDeck | None = None, *,
-               require_reference_geometry: bool = True) -> CheckReport:
+               require_reference_geometry: bool = True,
+               release: str | None = None) -> CheckReport:
     """Check ``deck`` (and, when given, its rendered text) against the rules above.
 
     Parameters
@@ -202,6 +207,10 @@ def check_deck(deck: Deck, rendered: RenderedDeck | None = None, *,
     require_reference_geometry : bool, default: True
         A *MAT_FABRIC part without *AIRBAG_REFERENCE_GEOMETRY is an error (parafsi's canopy
         is always folded from a reference shape).
+    release : str, optional
+        LS-DYNA release the deck targets (``"R13.1"``): every set field that release does
+        not read (:data:`~.releases.RELEASE_FEATURES`) is an error; default: None (no
+        release rule).
 
     Returns
     -------
@@ -217,6 +226,12 @@ def check_deck(deck: Deck, rendered: RenderedDeck | None = None, *,
             if value is None:
                 continue
             name = f.name
+            if (isinstance(f, Field) and f.zero_default is not None and np.ndim(value) == 0
+                    and float(value) == 0.0):
+                errors.append(f"{kw.keyword_line} field {name!r} is 0, which LS-DYNA reads "
+                              f"like a blank field as its default {f.zero_default!r}; write "
+                              "blank for the default, or a non-zero value (a zero curve for "
+                              "a zero motion)")
             ns_def = _namespace(f, record, "defines") if isinstance(f, Field) else None
             ns_ref = _namespace(f, record, "ref")
             if ns_def is not None:
@@ -249,6 +264,9 @@ def check_deck(deck: Deck, rendered: RenderedDeck | None = None, *,
     errors += _check_reference_geometry(keywords, parts, materials, require_reference_geometry)
     errors += _check_ammg(keywords, parts, sections, groups)
     errors += _check_coupling(keywords, parts, sections)
+    if release is not None:
+        from .releases import release_violations
+        errors += release_violations(deck, release)
     if rendered is not None:
         errors += _check_text(rendered)
         included = {kw.filename for kw in keywords if isinstance(kw, Include)}

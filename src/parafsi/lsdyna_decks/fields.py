@@ -131,6 +131,12 @@ class Field:
     style : str, default: "fixed"
         For float :class:`Rows` columns: ``"fixed"`` (absolute resolution, coordinates) or
         ``"sci"`` (relative resolution).
+    zero_default : int or float, optional
+        The value LS-DYNA uses when this field is blank *or 0*, where that value is not 0
+        (SF, SFA/SFO: 1.0; TSSFAC: 0.9; PFAC: 0.1, ...). A fixed-format reader reads a blank
+        field as 0 and then replaces 0 by the default, so an explicit 0 never means zero in
+        such a field; :func:`~.check.check_deck` refuses a deck that writes 0 into one
+        (write blank for the default, a non-zero value otherwise). Default: None (0 is 0).
     """
 
     name: str
@@ -141,6 +147,7 @@ class Field:
     ref: str | RefBy | None = None
     count: int = 1
     style: str = "fixed"
+    zero_default: int | float | None = None
 
     @property
     def header(self) -> str:

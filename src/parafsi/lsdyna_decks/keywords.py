@@ -25,6 +25,7 @@ __all__ = [
     "AleMultiMaterialGroup",
     "AleReferenceSystemGroup",
     "AmmgEntry",
+    "BoundaryAmbientEos",
     "BoundaryNonReflecting",
     "BoundaryPrescribedMotionSet",
     "BoundarySpcSet",
@@ -33,11 +34,14 @@ __all__ = [
     "ConstrainedLagrangeInSolid",
     "ContactAutomaticSingleSurface",
     "ControlAle",
+    "ControlBulkViscosity",
     "ControlEnergy",
     "ControlMppDecompositionDistributeAleElements",
     "ControlShell",
     "ControlTermination",
     "ControlTimestep",
+    "DatabaseBinaryD3dump",
+    "DatabaseBinaryD3part",
     "DatabaseBinaryD3plot",
     "DatabaseCrossSectionSet",
     "DatabaseElout",
@@ -53,9 +57,11 @@ __all__ = [
     "DatabaseSpcforc",
     "EosLinearPolynomial",
     "FsiSurface",
+    "Hourglass",
     "InitialVelocityGeneration",
     "InitialVolumeFractionGeometry",
     "LoadBodyParts",
+    "LoadBodyX",
     "LoadBodyZ",
     "MatCableDiscreteBeam",
     "MatFabric",
@@ -98,7 +104,7 @@ class ControlTermination(Keyword):
 
     keyword: ClassVar[str] = "*CONTROL_TERMINATION"
     cards: ClassVar = (Card((_f("endtim"), _i("endcyc"), _f("dtmin"), _f("endeng"),
-                             _f("endmas"), _i("nosol"))),)
+                             _f("endmas", zero_default=1e8), _i("nosol"))),)
     endtim: float
     endcyc: int | None = None
     dtmin: float | None = None
@@ -113,7 +119,7 @@ class ControlTimestep(Keyword):
 
     keyword: ClassVar[str] = "*CONTROL_TIMESTEP"
     cards: ClassVar = (
-        Card((_f("dtinit"), _f("tssfac"), _i("isdo"), _f("tslimt"), _f("dt2ms"),
+        Card((_f("dtinit"), _f("tssfac", zero_default=0.9), _i("isdo"), _f("tslimt"), _f("dt2ms"),
               _i("lctm", ref="curve"), _i("erode"), _i("ms1st"))),
     )
     dtinit: float | None = None
@@ -133,13 +139,17 @@ class ControlAle(Keyword):
 
     keyword: ClassVar[str] = "*CONTROL_ALE"
     cards: ClassVar = (
-        Card((_i("dct"), _i("nadv"), _i("meth"), _f("afac"), _f("bfac"), _f("cfac"),
+        Card((_i("dct", zero_default=1), _i("nadv", zero_default=1), _i("meth", zero_default=2),
+              _f("afac"), _f("bfac"), _f("cfac"),
               _f("dfac"), _f("efac"))),
-        Card((_f("start"), _f("end"), _f("aafac"), _f("vfact"), _i("prit"), _i("ebc"),
+        Card((_f("start"), _f("end", zero_default=1e20), _f("aafac", zero_default=1.0),
+              _f("vfact", zero_default=1e-6), _i("prit"), _i("ebc"),
               _f("pref"), _i("nsidebc", ref="node_set"))),
-        Card((_i("ncpl"), _i("nbkt"), _i("imascl"), _f("checkr"), _f("beamin"), _i("mmgpref"),
+        Card((_i("ncpl", zero_default=1), _i("nbkt", zero_default=50), _i("imascl"),
+              _f("checkr"), _f("beamin"), _i("mmgpref"),
               _f("pdifmx"), _f("dtmufac"))),
-        Card((_i("optimpp"), _i("ialedr"), _i("bndflx"), _f("minmas"))),
+        Card((_i("optimpp"), _i("ialedr"), _i("bndflx"), _f("minmas", zero_default=1e-5)),
+             when=When("optimpp", "any_given", ("optimpp", "ialedr", "bndflx", "minmas"))),
     )
     dct: int | None = None
     nadv: int | None = None
@@ -176,8 +186,11 @@ class ControlEnergy(Keyword):
     """*CONTROL_ENERGY: which energies enter the glstat balance (2 = computed)."""
 
     keyword: ClassVar[str] = "*CONTROL_ENERGY"
-    cards: ClassVar = (Card((_i("hgen"), _i("rwen"), _i("slnten"), _i("rylen"), _i("irgen"),
-                             _i("maten"), _i("drlen"), _i("disen"))),)
+    cards: ClassVar = (Card((_i("hgen", zero_default=1), _i("rwen", zero_default=2),
+                             _i("slnten", zero_default=1), _i("rylen", zero_default=1),
+                             _i("irgen", zero_default=2),
+                             _i("maten", zero_default=1), _i("drlen", zero_default=1),
+                             _i("disen", zero_default=1))),)
     hgen: int | None = None
     rwen: int | None = None
     slnten: int | None = None
@@ -193,8 +206,10 @@ class ControlShell(Keyword):
     """*CONTROL_SHELL card 1 (ESORT = 1 treats degenerate quads as C0 triangles)."""
 
     keyword: ClassVar[str] = "*CONTROL_SHELL"
-    cards: ClassVar = (Card((_f("wrpang"), _i("esort"), _i("irnxx"), _i("istupd"),
-                             _i("theory"), _i("bwc"), _i("miter"), _i("proj"))),)
+    cards: ClassVar = (Card((_f("wrpang", zero_default=20.0), _i("esort"),
+                             _i("irnxx", zero_default=-1), _i("istupd"),
+                             _i("theory", zero_default=2), _i("bwc", zero_default=2),
+                             _i("miter", zero_default=1), _i("proj"))),)
     wrpang: float | None = None
     esort: int | None = None
     irnxx: int | None = None
@@ -211,7 +226,44 @@ class ControlMppDecompositionDistributeAleElements(Keyword):
     MPP ranks when a structure sits inside the ALE mesh (no data card)."""
 
     keyword: ClassVar[str] = "*CONTROL_MPP_DECOMPOSITION_DISTRIBUTE_ALE_ELEMENTS"
-    cards: ClassVar = ()
+    cards: ClassVar = (Card((_i("overlap"),), when=When("overlap", "given")),)
+    overlap: int | None = None
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class ControlBulkViscosity(Keyword):
+    """*CONTROL_BULK_VISCOSITY: quadratic Q1 and linear Q2 artificial bulk viscosity of the
+    solids (TYPE 1 standard; BTYPE for beams)."""
+
+    keyword: ClassVar[str] = "*CONTROL_BULK_VISCOSITY"
+    cards: ClassVar = (Card((_f("q1", zero_default=1.5), _f("q2", zero_default=0.06),
+                             _i("type", zero_default=1), _i("btype"), _i("tstype"))),)
+    q1: float | None = None
+    q2: float | None = None
+    type: int | None = None
+    btype: int | None = None
+    tstype: int | None = None
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class Hourglass(Keyword):
+    """*HOURGLASS: hourglass control set HGID (a part points to it with HGID); IHQ type,
+    QM coefficient, and the part-level bulk-viscosity Q1/Q2."""
+
+    keyword: ClassVar[str] = "*HOURGLASS"
+    cards: ClassVar = (Card((_i("hgid", defines="hourglass"), _i("ihq"),
+                             _f("qm", zero_default=0.1), _i("ibq"),
+                             _f("q1", zero_default=1.5), _f("q2", zero_default=0.06),
+                             _f("qb", label="qb/vdc", zero_default=0.1),
+                             _f("qw", zero_default=0.1))),)
+    hgid: int
+    ihq: int | None = None
+    qm: float | None = None
+    ibq: int | None = None
+    q1: float | None = None
+    q2: float | None = None
+    qb: float | None = None
+    qw: float | None = None
 
 
 # --- parts and sections ----------------------------------------------------------------------
@@ -297,8 +349,10 @@ class SectionShell(Keyword):
 
     keyword: ClassVar[str] = "*SECTION_SHELL"
     cards: ClassVar = (
-        Card((_i("secid", defines="section"), _i("elform"), _f("shrf"), _i("nip"),
-              _f("propt"), _i("qr_irid", label="qr/irid"), _i("icomp"), _i("setyp"))),
+        Card((_i("secid", defines="section"), _i("elform", zero_default=2),
+              _f("shrf", zero_default=1.0), _i("nip", zero_default=2),
+              _f("propt", zero_default=1.0), _i("qr_irid", label="qr/irid"), _i("icomp"),
+              _i("setyp", zero_default=1))),
         Card((_f("t1"), _f("t2"), _f("t3"), _f("t4"), _f("nloc"), _f("marea"), _f("idof"),
               _i("edgset"))),
     )
@@ -332,8 +386,9 @@ class SectionBeam(Keyword):
 
     keyword: ClassVar[str] = "*SECTION_BEAM"
     cards: ClassVar = (
-        Card((_i("secid", defines="section"), _i("elform"), _f("shrf"),
-              _i("qr_irid", label="qr/irid"), _i("cst"), _f("scoor"), _f("nsm"),
+        Card((_i("secid", defines="section"), _i("elform", zero_default=1),
+              _f("shrf", zero_default=1.0),
+              _i("qr_irid", zero_default=2, label="qr/irid"), _i("cst"), _f("scoor"), _f("nsm"),
               _i("naupd"))),
         Card((_f("ts1"), _f("ts2"), _f("tt1"), _f("tt2"), _f("nsloc"), _f("ntloc")),
              when=When("elform", "in", (1, 11), blank=1)),
@@ -385,7 +440,8 @@ class SectionSolid(Keyword):
     """*SECTION_SOLID (ELFORM 11 = 1-point multi-material ALE; AET ambient element type)."""
 
     keyword: ClassVar[str] = "*SECTION_SOLID"
-    cards: ClassVar = (Card((_i("secid", defines="section"), _i("elform"), _i("aet"), _U, _U,
+    cards: ClassVar = (Card((_i("secid", defines="section"), _i("elform", zero_default=1),
+                             _i("aet"), _U, _U,
                              _U, _f("cohoff"), _f("gaskett"))),)
     secid: int
     elform: int | None = None
@@ -497,7 +553,8 @@ class MatCableDiscreteBeam(Keyword):
     cards: ClassVar = (
         Card((_i("mid", defines="material"), _f("ro"), _f("e"), _i("lcid", ref="curve"),
               _f("f0"), _f("tmaxf0"), _f("tramp"), _i("iread"))),
-        Card((_i("output"), _f("tstart"), _f("fracl0"), _f("mxeps"), _f("mxfrc")),
+        Card((_i("output"), _f("tstart"), _f("fracl0"), _f("mxeps", zero_default=1e20),
+              _f("mxfrc", zero_default=1e20)),
              when=When("iread", "==", 1)),
     )
     mid: int
@@ -524,7 +581,8 @@ class MatSeatbelt(Keyword):
     cards: ClassVar = (
         Card((_i("mid", defines="material"), _f("mpul"), _i("llcid", ref="curve"),
               _i("ulcid", ref="curve"), _f("lmin"), _f("cse"), _f("damp"), _f("e"))),
-        Card((_f("a"), _f("i"), _f("j"), _f("as_", label="as"), _f("f"), _f("m"), _f("r")),
+        Card((_f("a"), _f("i"), _f("j"), _f("as_", label="as"), _f("f", zero_default=1e20),
+              _f("m", zero_default=1e20), _f("r", zero_default=0.05)),
              when=When("e", ">", 0.0)),
     )
     mid: int
@@ -641,8 +699,8 @@ _CONTAINER_CARDS = (
     Card((_i("conttyp"), _i("fillopt"), _i("fammg", ref="ammg"), _f("vx"), _f("vy"),
           _f("vz"))),
     Card((_i("sid", ref=RefBy("stype", _PART_OR_SET)), _i("stype"), _i("normdir"),
-          _f("xoffset")), when=When("conttyp", "==", 1)),
-    Card((_i("sgsid", ref="segment_set"), _i("normdir"), _U, _f("xoffset")),
+          _f("xoffset"), _i("icut")), when=When("conttyp", "==", 1)),
+    Card((_i("sgsid", ref="segment_set"), _i("normdir"), _f("xoffset"), _i("icut")),
          when=When("conttyp", "==", 2)),
     Card((_f("x0"), _f("y0"), _f("z0"), _f("xcos"), _f("ycos"), _f("zcos")),
          when=When("conttyp", "==", 3)),
@@ -657,8 +715,9 @@ _CONTAINER_CARDS = (
 @dataclass(frozen=True, kw_only=True, slots=True)
 class VolumeFractionContainer(Record):
     """One container of *INITIAL_VOLUME_FRACTION_GEOMETRY: CONTTYP FILLOPT FAMMG VX VY VZ,
-    then the one geometry card CONTTYP selects (1 part/part set, 2 segment set, 3 plane
-    point + normal, 4 cone, 5 box by two opposite corners, 6 sphere)."""
+    then the one geometry card CONTTYP selects (1 part/part set ``SID STYPE NORMDIR XOFFSET
+    ICUT``, 2 segment set ``SGSID NORMDIR XOFFSET ICUT`` (XOFFSET in field 3), 3 plane point
+    + normal, 4 cone, 5 box by two opposite corners, 6 sphere)."""
 
     cards: ClassVar = _CONTAINER_CARDS
     conttyp: int
@@ -672,6 +731,7 @@ class VolumeFractionContainer(Record):
     sgsid: int | None = None
     normdir: int | None = None
     xoffset: float | None = None
+    icut: int | None = None
     x0: float | None = None
     y0: float | None = None
     z0: float | None = None
@@ -700,7 +760,7 @@ class InitialVolumeFractionGeometry(Keyword):
     keyword: ClassVar[str] = "*INITIAL_VOLUME_FRACTION_GEOMETRY"
     cards: ClassVar = (
         Card((_i("fmsid", ref=RefBy("fmidtyp", _PART_OR_SET)), _i("fmidtyp"),
-              _i("bammg", ref="ammg"), _i("ntrace"))),
+              _i("bammg", ref="ammg"), _i("ntrace", zero_default=3))),
         Repeat("containers"),
     )
     fmsid: int
@@ -763,24 +823,28 @@ class ClisVent(Record):
 class ConstrainedLagrangeInSolid(Keyword):
     """*CONSTRAINED_LAGRANGE_IN_SOLID: structure (LSTRSID) to ALE fluid (ALESID) coupling.
 
-    The COUPID/TITLE line exists only in the ``_ID`` form, written when ``coupid`` is given
-    (PyDyna 0.13 always writes it and misreads the plain form; reference section 8.1). Cards
+    The COUPID/title line exists only in the ``_TITLE`` form, written when ``coupid`` is
+    given: the current manual defines TITLE for this keyword (no separate ID option), and
+    real decks write ``*CONSTRAINED_LAGRANGE_IN_SOLID_TITLE`` with ``COUPID TITLE`` (PyDyna
+    0.13 always writes that line and misreads the plain form; reference section 8.1). Cards
     1-4 are always written, card 5 (Ergun porosity) only for CTYPE 11/12, card 6 once per
     vent.
     """
 
     keyword: ClassVar[str] = "*CONSTRAINED_LAGRANGE_IN_SOLID"
-    options: ClassVar = (("_ID", When("coupid", "given")),)
+    options: ClassVar = (("_TITLE", When("coupid", "given")),)
     cards: ClassVar = (
         Card((_i("coupid", defines="coupling"), _s("title", 70)),
              when=When("coupid", "given")),
         Card((_i("lstrsid", ref=RefBy("lstrstyp", {0: "part_set", 1: "part",
                                                    2: "segment_set"})),
               _i("alesid", ref=RefBy("alestyp", _PART_OR_SET)), _i("lstrstyp"),
-              _i("alestyp"), _i("nquad"), _i("ctype"), _i("direc"), _i("mcoup"))),
-        Card((_f("start"), _f("end"), _f("pfac"), _f("fric"), _f("frcmin"), _i("norm"),
+              _i("alestyp"), _i("nquad"), _i("ctype", zero_default=2),
+              _i("direc", zero_default=1), _i("mcoup"))),
+        Card((_f("start"), _f("end", zero_default=1e10), _f("pfac", zero_default=0.1),
+              _f("fric"), _f("frcmin", zero_default=0.5), _i("norm"),
               _i("normtyp"), _f("damp"))),
-        Card((_f("k"), _f("hmin"), _f("hmax"), _i("ileak"), _f("pleak"),
+        Card((_f("k"), _f("hmin"), _f("hmax"), _i("ileak"), _f("pleak", zero_default=0.1),
               _i("lcidpor", ref="curve"), _i("nvent"), _i("blockage"))),
         Card((_i("iboxid"), _i("ipenchk"), _i("intforc"), _i("ialesof"), _f("lagmul"),
               _f("pfacmm"), _f("thkf"))),
@@ -854,15 +918,18 @@ class ContactAutomaticSingleSurface(Keyword):
               _i("mpr"))),
         Card((_f("fs"), _f("fd"), _f("dc"), _f("vc"), _f("vdc"), _i("penchk"), _f("bt"),
               _f("dt"))),
-        Card((_f("sfs"), _f("sfm"), _f("sst"), _f("mst"), _f("sfst"), _f("sfmt"), _f("fsf"),
-              _f("vsf"))),
-        Card((_i("soft"), _f("sofscl"), _i("lcidab", ref="curve"), _f("maxpar"), _f("sbopt"),
-              _i("depth"), _i("bsort"), _i("frcfrq")),
+        Card((_f("sfs", zero_default=1.0), _f("sfm", zero_default=1.0), _f("sst"), _f("mst"),
+              _f("sfst", zero_default=1.0), _f("sfmt", zero_default=1.0),
+              _f("fsf", zero_default=1.0),
+              _f("vsf", zero_default=1.0))),
+        Card((_i("soft"), _f("sofscl", zero_default=0.1), _i("lcidab", ref="curve"),
+              _f("maxpar", zero_default=1.025), _f("sbopt", zero_default=2),
+              _i("depth", zero_default=2), _i("bsort"), _i("frcfrq", zero_default=1)),
              when=When(_CONTACT_A[0], "any_given", _CONTACT_A + _CONTACT_B + _CONTACT_C)),
         Card((_f("penmax"), _i("thkopt"), _i("shlthk"), _i("snlog"), _i("isym"), _i("i2d3d"),
               _f("sldthk"), _f("sldstf")),
              when=When(_CONTACT_B[0], "any_given", _CONTACT_B + _CONTACT_C)),
-        Card((_i("igap"), _i("ignore"), _f("dprfac"), _f("dtstif"), _f("edgek"), _U,
+        Card((_i("igap", zero_default=1), _i("ignore"), _f("dprfac"), _f("dtstif"), _f("edgek"), _U,
               _f("flangl")), when=When(_CONTACT_C[0], "any_given", _CONTACT_C)),
     )
     ssid: int
@@ -940,7 +1007,8 @@ class BoundaryPrescribedMotionSet(Keyword):
 
     keyword: ClassVar[str] = "*BOUNDARY_PRESCRIBED_MOTION_SET"
     cards: ClassVar = (Card((_i("nsid", ref="node_set"), _i("dof"), _i("vad"),
-                             _i("lcid", ref="curve"), _f("sf"), _i("vid"), _f("death"),
+                             _i("lcid", ref="curve"), _f("sf", zero_default=1.0), _i("vid"),
+                             _f("death", zero_default=1e28),
                              _f("birth"))),)
     nsid: int
     dof: int
@@ -979,7 +1047,8 @@ class InitialVelocityGeneration(Keyword):
     cards: ClassVar = (
         Card((_i("id", ref=RefBy("styp", {1: "part_set", 2: "part", 3: "node_set"},
                                  default=1)),
-              _i("styp"), _f("omega"), _f("vx"), _f("vy"), _f("vz"), _i("ivatn"), _i("icid"))),
+              _i("styp", zero_default=1), _f("omega"), _f("vx"), _f("vy"), _f("vz"), _i("ivatn"),
+              _i("icid"))),
         Card((_f("xc"), _f("yc"), _f("zc"), _f("nx"), _f("ny"), _f("nz"), _i("phase"),
               _i("irigid"))),
     )
@@ -1014,12 +1083,12 @@ class ConstrainedExtraNodesSet(Keyword):
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
-class LoadBodyZ(Keyword):
-    """*LOAD_BODY_Z: base acceleration along Z from curve LCID x SF; a positive value
-    produces body forces toward -Z (so gravity -Z is a +g curve)."""
+class _LoadBody(Keyword):
+    """*LOAD_BODY_<axis>: base acceleration along the axis from curve LCID x SF; a positive
+    value produces body forces toward -axis (so gravity -Z is a +g curve)."""
 
-    keyword: ClassVar[str] = "*LOAD_BODY_Z"
-    cards: ClassVar = (Card((_i("lcid", ref="curve"), _f("sf"), _i("lciddr", ref="curve"),
+    cards: ClassVar = (Card((_i("lcid", ref="curve"), _f("sf", zero_default=1.0),
+                             _i("lciddr", ref="curve"),
                              _f("xc"), _f("yc"), _f("zc"), _i("cid"))),)
     lcid: int
     sf: float | None = None
@@ -1028,6 +1097,33 @@ class LoadBodyZ(Keyword):
     yc: float | None = None
     zc: float | None = None
     cid: int | None = None
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class LoadBodyZ(_LoadBody):
+    """*LOAD_BODY_Z: base acceleration along Z (a positive value: body forces toward -Z)."""
+
+    keyword: ClassVar[str] = "*LOAD_BODY_Z"
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class LoadBodyX(_LoadBody):
+    """*LOAD_BODY_X: base acceleration along X (a positive value: body forces toward -X)."""
+
+    keyword: ClassVar[str] = "*LOAD_BODY_X"
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class BoundaryAmbientEos(Keyword):
+    """*BOUNDARY_AMBIENT_EOS: the ambient part PID (SECTION_SOLID AET 3/4) is held at the
+    internal energy per reference volume of curve LC1 and the relative volume of curve LC2."""
+
+    keyword: ClassVar[str] = "*BOUNDARY_AMBIENT_EOS"
+    cards: ClassVar = (Card((_i("pid", ref="part"), _i("lc1", ref="curve"),
+                             _i("lc2", ref="curve"))),)
+    pid: int
+    lc1: int
+    lc2: int
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -1054,6 +1150,31 @@ class DatabaseBinaryD3plot(Keyword):
     beam: int | None = None
     npltc: int | None = None
     psetid: int | None = None
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class DatabaseBinaryD3part(Keyword):
+    """*DATABASE_BINARY_D3PART: a second plot database (d3part) holding only the parts of
+    PSETID, at its own interval DT (here the air, coarser than d3plot)."""
+
+    keyword: ClassVar[str] = "*DATABASE_BINARY_D3PART"
+    cards: ClassVar = (Card((_f("dt"), _i("lcdt", ref="curve"), _i("beam"), _i("npltc"),
+                             _i("psetid", ref="part_set"))),)
+    dt: float
+    lcdt: int | None = None
+    beam: int | None = None
+    npltc: int | None = None
+    psetid: int | None = None
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class DatabaseBinaryD3dump(Keyword):
+    """*DATABASE_BINARY_D3DUMP: restart dump every CYCL time steps (files d3dump01, 02, ...;
+    per rank in MPP), the files ``r=`` restarts from."""
+
+    keyword: ClassVar[str] = "*DATABASE_BINARY_D3DUMP"
+    cards: ClassVar = (Card((_f("cycl"),)),)
+    cycl: float
 
 
 _ASCII_CARD = (Card((_f("dt"), _i("binary"), _i("lcur", ref="curve"), _i("ioopt"))),)
@@ -1148,7 +1269,7 @@ class DatabaseFsi(Keyword):
     """*DATABASE_FSI: coupling forces and pressure per surface (dbfsi)."""
 
     keyword: ClassVar[str] = "*DATABASE_FSI"
-    cards: ClassVar = (Card((_f("dtout"), _i("binary"))), Repeat("surfaces"))
+    cards: ClassVar = (Card((_f("dtout"), _i("binary", zero_default=1))), Repeat("surfaces"))
     dtout: float
     binary: int | None = None
     surfaces: tuple[FsiSurface, ...]
@@ -1157,11 +1278,12 @@ class DatabaseFsi(Keyword):
 @dataclass(frozen=True, kw_only=True, slots=True)
 class DatabaseCrossSectionSet(Keyword):
     """*DATABASE_CROSS_SECTION_SET: section through node set NSID and the beam set BSID
-    (shell/solid/... sets optional); forces in secforc."""
+    (HSID a solid set, SSID a shell set, TSID a thick-shell set, DSID a discrete set, all
+    optional); forces in secforc."""
 
     keyword: ClassVar[str] = "*DATABASE_CROSS_SECTION_SET"
-    cards: ClassVar = (Card((_i("nsid", ref="node_set"), _i("hsid", ref="shell_set"),
-                             _i("bsid", ref="beam_set"), _i("ssid", ref="solid_set"),
+    cards: ClassVar = (Card((_i("nsid", ref="node_set"), _i("hsid", ref="solid_set"),
+                             _i("bsid", ref="beam_set"), _i("ssid", ref="shell_set"),
                              _i("tsid"), _i("dsid"), _i("id", ref="rigid_part"),
                              _i("itype"))),)
     nsid: int

@@ -130,7 +130,7 @@ def write_case_deck(cfg, directory: str | os.PathLike, *, structure=None, air_bo
     """
     deck = build_deck(cfg, structure, air_box)
     rendered = deck.render()
-    report = check_deck(deck, rendered)
+    report = check_deck(deck, rendered, release=cfg.solver.release)
     report.raise_if_failed(f"Deck of case {cfg.case_id!r}")
     d = Path(directory)
     write_rendered(d, rendered)

@@ -278,9 +278,9 @@ class DefineCurve(Keyword):
     options: ClassVar = _TITLE_OPTION
     cards: ClassVar = (
         _TITLE_CARD,
-        Card((Field("lcid", int, defines="curve"), Field("sidr", int), Field("sfa"),
-              Field("sfo"), Field("offa"), Field("offo"), Field("dattyp", int),
-              Field("lcint", int))),
+        Card((Field("lcid", int, defines="curve"), Field("sidr", int),
+              Field("sfa", zero_default=1.0), Field("sfo", zero_default=1.0), Field("offa"),
+              Field("offo"), Field("dattyp", int), Field("lcint", int))),
         Rows((Field("a1", float, 20, style="sci"), Field("o1", float, 20, style="sci"))),
     )
     title: str | None = None

@@ -26,10 +26,12 @@ $# optimpp    ialedr    bndflx    minmas
 *CONTROL_ENERGY
 $#    hgen      rwen    slnten     rylen     irgen     maten     drlen     disen
          2         2         2         2
-*CONTROL_SHELL
-$#  wrpang     esort     irnxx    istupd    theory       bwc     miter      proj
-                   1
+*CONTROL_BULK_VISCOSITY
+$#      q1        q2      type     btype    tstype
+       1.5      0.06         1
 *CONTROL_MPP_DECOMPOSITION_DISTRIBUTE_ALE_ELEMENTS
+$# overlap
+         1
 *PART
 canopy disk (MAT_FABRIC membrane)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
@@ -71,7 +73,7 @@ $#            rgbrth     a0ref        a1        a2        a3        x0        x1
 $#      v1        v2        v3                                    beta    isrefg
 
 *SET_PART_LIST_TITLE
-canopy (disk, band)
+canopy (disk and band)
 $#     sid       da1       da2       da3       da4    solver
          1
          1         2
@@ -112,7 +114,7 @@ $#     vol      iner       cid        ca    offset     rrcon     srcon     trcon
 $#     mid        ro         e      lcid        f0    tmaxf0     tramp     iread
          7   1.14e-9      2.e3
 *PART_INERTIA
-payload (rigid cylinder, PART_INERTIA)
+payload (rigid cylinder with PART_INERTIA)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
          5         5         5
 $#      xc        yc        zc        tm      ircs    nodeid
@@ -139,10 +141,13 @@ $#     sid       da1       da2       da3       da4    solver
          3
         22        23        24        25        26        27        28        29
         30
+*HOURGLASS
+$#    hgid       ihq        qm       ibq        q1        q2    qb/vdc        qw
+         6         1     1.e-6
 *PART
 air (multi-material ALE)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
-         6         6         6         6
+         6         6         6         6         6
 *SECTION_SOLID
 $#   secid    elform       aet                                  cohoff   gaskett
          6        11
@@ -156,9 +161,9 @@ $#      e0        v0
  0.2533125        1.
 *ALE_MULTI-MATERIAL_GROUP
 $#     sid    idtype
-         6         1
+         2         0
 *SET_PART_LIST_TITLE
-air
+air (every air part)
 $#     sid       da1       da2       da3       da4    solver
          2
          6
@@ -190,7 +195,7 @@ $#     sid       da1       da2       da3       da4    solver
          1
         17
 *SET_PART_LIST_TITLE
-structure (gravity, initial velocity)
+structure (gravity and initial velocity)
 $#     sid       da1       da2       da3       da4    solver
          3
          1         2         3         4         5         7
@@ -200,7 +205,7 @@ $#      id      styp     omega        vx        vy        vz     ivatn      icid
 $#      xc        yc        zc        nx        ny        nz     phase    irigid
 
 *DEFINE_CURVE_TITLE
-gravity (positive: body force toward -Z)
+gravity Z component (positive: body force toward -Z)
 $#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
          2
 $#                a1                  o1
@@ -220,9 +225,15 @@ $#      xc        yc        zc    explim      efac              frcpad     ieflg
 *BOUNDARY_NON_REFLECTING
 $#    ssid        ad        as
          1
+*DATABASE_BINARY_D3DUMP
+$#    cycl
+     1977.
 *DATABASE_BINARY_D3PLOT
 $#      dt      lcdt      beam     npltc    psetid
-      0.01                                       2
+     0.002                                       2
+*DATABASE_BINARY_D3PART
+$#      dt      lcdt      beam     npltc    psetid
+      0.02                                       2
 *DATABASE_FSI
 $#   dtout    binary
      0.001         3

@@ -26,10 +26,12 @@ $# optimpp    ialedr    bndflx    minmas
 *CONTROL_ENERGY
 $#    hgen      rwen    slnten     rylen     irgen     maten     drlen     disen
          2         2         2         2
-*CONTROL_SHELL
-$#  wrpang     esort     irnxx    istupd    theory       bwc     miter      proj
-                   1
+*CONTROL_BULK_VISCOSITY
+$#      q1        q2      type     btype    tstype
+       1.5      0.06         1
 *CONTROL_MPP_DECOMPOSITION_DISTRIBUTE_ALE_ELEMENTS
+$# overlap
+         1
 *PART
 canopy disk (MAT_FABRIC membrane)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
@@ -71,7 +73,7 @@ $#            rgbrth     a0ref        a1        a2        a3        x0        x1
 $#      v1        v2        v3                                    beta    isrefg
 
 *SET_PART_LIST_TITLE
-canopy (disk, band)
+canopy (disk and band)
 $#     sid       da1       da2       da3       da4    solver
          1
          1         2
@@ -99,10 +101,13 @@ $#     vol      iner       cid        ca    offset     rrcon     srcon     trcon
 *MAT_CABLE_DISCRETE_BEAM
 $#     mid        ro         e      lcid        f0    tmaxf0     tramp     iread
          3     1140.      2.e9
+*HOURGLASS
+$#    hgid       ihq        qm       ibq        q1        q2    qb/vdc        qw
+         6         1     1.e-6
 *PART
 air (multi-material ALE)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
-         6         6         6         6
+         6         6         6         6         6
 *SECTION_SOLID
 $#   secid    elform       aet                                  cohoff   gaskett
          6        11
@@ -116,12 +121,36 @@ $#      e0        v0
   253312.5        1.
 *ALE_MULTI-MATERIAL_GROUP
 $#     sid    idtype
-         6         1
+         2         0
 *SET_PART_LIST_TITLE
-air
+air (every air part)
 $#     sid       da1       da2       da3       da4    solver
          2
-         6
+         6         8
+*PART
+air ambient pressure outflow layer (AET 3)
+$#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
+         8         8         6         6         6
+*SECTION_SOLID
+$#   secid    elform       aet                                  cohoff   gaskett
+         8        11         3
+*BOUNDARY_AMBIENT_EOS
+$#     pid       lc1       lc2
+         8         9        10
+*DEFINE_CURVE_TITLE
+ambient internal energy per reference volume E0
+$#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
+         9
+$#                a1                  o1
+                  0. 2.5331250000000e+05
+ 1.0000000000000e+01 2.5331250000000e+05
+*DEFINE_CURVE_TITLE
+ambient relative volume (1: rho0)
+$#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
+        10
+$#                a1                  o1
+                  0. 1.0000000000000e+00
+ 1.0000000000000e+01 1.0000000000000e+00
 *CONSTRAINED_LAGRANGE_IN_SOLID
 $# lstrsid    alesid  lstrstyp   alestyp     nquad     ctype     direc     mcoup
          1         6         0         1         2         4         2         0
@@ -153,34 +182,50 @@ $#     sid       da1       da2       da3       da4    solver
 $#    nsid       cid      dofx      dofy      dofz     dofrx     dofry     dofrz
          1                   1         1         1
 *DEFINE_CURVE_TITLE
-unit constant (scaled by SF)
+inflow velocity x (ramp 0.01 s)
 $#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
-         1
+         5
 $#                a1                  o1
-                  0. 1.0000000000000e+00
- 1.0000000000000e+01 1.0000000000000e+00
+                  0.                  0.
+ 1.0000000000000e-02 5.6819428607388e+00
+ 1.0000000000000e+01 5.6819428607388e+00
 *BOUNDARY_PRESCRIBED_MOTION_SET
 $#    nsid       dof       vad      lcid        sf       vid     death     birth
-         2         1         0         1 5.6819429
+         2         1         0         5        1.
+*DEFINE_CURVE_TITLE
+inflow velocity y (ramp 0.01 s)
+$#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
+         6
+$#                a1                  o1
+                  0.                  0.
+ 1.0000000000000e-02                  0.
+ 1.0000000000000e+01                  0.
 *BOUNDARY_PRESCRIBED_MOTION_SET
 $#    nsid       dof       vad      lcid        sf       vid     death     birth
-         2         2         0         1        0.
+         2         2         0         6        1.
+*DEFINE_CURVE_TITLE
+inflow velocity z (ramp 0.01 s)
+$#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
+         7
+$#                a1                  o1
+                  0.                  0.
+ 1.0000000000000e-02 2.8029904126260e+01
+ 1.0000000000000e+01 2.8029904126260e+01
 *BOUNDARY_PRESCRIBED_MOTION_SET
 $#    nsid       dof       vad      lcid        sf       vid     death     birth
-         2         3         0         1 28.029904
+         2         3         0         7        1.
 *BOUNDARY_NON_REFLECTING
 $#    ssid        ad        as
          1
-*INITIAL_VOLUME_FRACTION_GEOMETRY
-$#   fmsid   fmidtyp     bammg    ntrace
-         6         1         1
-$# conttyp   fillopt     fammg        vx        vy        vz
-         3         0         1 5.6819429        0. 28.029904
-$#      x0        y0        z0      xcos      ycos      zcos
-        0.        0.     -2.25        0.        0.        1.
+*DATABASE_BINARY_D3DUMP
+$#    cycl
+     1977.
 *DATABASE_BINARY_D3PLOT
 $#      dt      lcdt      beam     npltc    psetid
-      0.01                                       2
+     0.002                                       2
+*DATABASE_BINARY_D3PART
+$#      dt      lcdt      beam     npltc    psetid
+      0.02                                       2
 *DATABASE_FSI
 $#   dtout    binary
      0.001         3
