@@ -8,7 +8,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.parafsi-installed
 # gmsh needs GL/X client libraries and OpenMP; pyvista off-screen rendering needs EGL.
-SYSTEM_PACKAGES := libglu1-mesa libgl1 libxcursor1 libxft2 libxinerama1 libgomp1 libegl1
+SYSTEM_PACKAGES := libglu1-mesa libgl1 libxcursor1 libxft2 libxinerama1 libgomp1 libegl1 shellcheck
 DEMO_OUT ?= demo_out
 
 .PHONY: demo test lint system-packages venv clean

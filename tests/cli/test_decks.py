@@ -53,6 +53,9 @@ def test_example_writes_both_kinds(tmp_path):
         assert verify_checksum(case_dir)[0]
         # the summary names every case with its checksum, computed, not hard-coded
         assert r["case_id"] in out and doc["deck_checksum_sha256"][:12] in out
+        cost = doc["deck"]["cost"]
+        assert f"{cost['cycles']:>9,} cycles" in out and f"dt {cost['timestep_s']:.3g} s" in out
+        assert float(r["timestep_s"]) == cost["timestep_s"]
     for script in ("submit.sbatch", "run_local.sh"):
         assert subprocess.run(["bash", "-n", str(d / script)]).returncode == 0
     assert "2 case(s)" in out and "sbatch" in out

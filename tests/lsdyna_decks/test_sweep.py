@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import math
 import os
 import shutil
 import stat
@@ -35,6 +36,8 @@ CASE_TOML = textwrap.dedent("""
     account = "proj42"
     launcher = "env"
     max_concurrent = 2
+    [solver]
+    launcher = "env"
     [sweep.case]
     kind = ["infinite_mass", "finite_mass"]
     [sweep.flow]
@@ -85,7 +88,8 @@ def test_manifest_matches_the_sweep(sweep_dir):
     sweep, result, out, _ = sweep_dir
     with open(out / "manifest.csv", newline="") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == ["case_id", "directory", "kind", "flow.speed_m_s"]
+    assert rows[0] == ["case_id", "directory", "kind", "flow.speed_m_s", "timestep_s",
+                       "cycles", "cells_x_cycles", "memory_gb"]
     cases = sweep.cases()
     assert len(rows) - 1 == len(cases) == 4
     for row, cfg in zip(rows[1:], cases, strict=True):
@@ -99,6 +103,12 @@ def test_manifest_matches_the_sweep(sweep_dir):
         assert ok and recorded == doc["deck_checksum_sha256"]
         assert doc["deck"]["files"] == ["main.k", "structure.k", "air.k"]
         assert doc["deck"]["output"]["confluence_node"] > 0
+        # the cost preview: the same numbers in case.json and manifest.csv
+        cost = doc["deck"]["cost"]
+        assert float(row[4]) == cost["timestep_s"] and int(row[5]) == cost["cycles"]
+        assert int(row[6]) == cost["cells_x_cycles"] == cost["air_cells"] * cost["cycles"]
+        assert float(row[7]) == cost["memory_gb"] > 0
+        assert cost["cycles"] == math.ceil(cfg.run.end_time_s / cost["timestep_s"])
     assert [c.case_id for c in result.cases] == [c.case_id for c in cases]
 
 
@@ -127,9 +137,10 @@ def test_scripts_pass_bash_n_and_carry_the_hpc_settings(sweep_dir):
     sb = result.scripts.submit_sbatch.read_text()
     for line in ("#SBATCH --array=1-4%2", "#SBATCH --partition=debug", "#SBATCH --ntasks=4",
                  "#SBATCH --nodes=1", "#SBATCH --time=0:10:00", "#SBATCH --mem=2G",
-                 "#SBATCH --account=proj42", f"#SBATCH --chdir={out.resolve()}"):
+                 "#SBATCH --account=proj42"):
         assert line in sb.splitlines()
-    assert "i=main.k" in sb and 'solve "$CASE_DIR" env 4 200m' in sb
+    assert "--chdir" not in sb.replace("sbatch --chdir=DIR", "")
+    assert 'solve "$CASE_DIR" env "$SOLVER" memory=200m' in sb.splitlines()
     assert (out / "logs").is_dir()
 
 
@@ -142,7 +153,7 @@ def test_run_local_runs_skips_and_reruns(sweep_dir, tmp_path):
     r = run(script, tmp_path, {"LSDYNA": str(dyna)})
     assert r.returncode == 0, r.stderr
     first = result.cases[0].case_id
-    assert (work / first / "d3hsp").read_text().startswith("args: i=main.k ncpu=2 memory=200m")
+    assert (work / first / "d3hsp").read_text().startswith("args: memory=200m i=main.k")
     r = run(script, tmp_path, {"LSDYNA": str(dyna)})
     assert r.returncode == 0 and r.stdout.count("already ended normally; skipped") == 4
     (work / first / "d3hsp").unlink()
@@ -186,7 +197,7 @@ def test_array_task_finds_its_case_from_the_manifest(sweep_dir, tmp_path):
     assert r.returncode == 0, r.stderr
     done = [c.case_id for c in result.cases if (work / c.case_id / "d3hsp").exists()]
     assert done == [result.cases[2].case_id]
-    assert "ncpu=4 memory=200m" in (work / done[0] / "d3hsp").read_text()
+    assert "args: memory=200m i=main.k" in (work / done[0] / "d3hsp").read_text()
     r = run(work / "submit.sbatch", tmp_path, env)
     assert r.returncode == 0 and "already ended normally; skipped" in r.stdout
     r = run(work / "submit.sbatch", tmp_path, {**env, "SLURM_ARRAY_TASK_ID": "9"})

@@ -50,8 +50,17 @@ def run(args: argparse.Namespace) -> int:
         print(f"  {c.case_id:<{width}}  {c.kind:<13}  {counts.get('node', 0):>9} nodes  "
               f"{counts.get('element', 0):>9} elements  {c.size_bytes / 1e6:7.1f} MB  {fmt}  "
               f"sha256 {c.checksum[:12]}")
+    print("  cost preview (expected explicit step from the smallest structural element and "
+          "the air cells, x TSSFAC):")
+    for c in result.cases:
+        k = c.cost
+        print(f"  {c.case_id:<{width}}  dt {k['timestep_s']:.3g} s ({k['controlled_by']})  "
+              f"{k['cycles']:>9,} cycles to {k['end_time_s']:g} s  "
+              f"{k['air_cells']:>9,} air cells  {k['cells_x_cycles']:.3g} cell-cycles  "
+              f"memory ~{k['memory_gb']:.2g} GB ({k['memory_words'] / 1e6:.0f}M words)")
     print(f"  manifest: {result.manifest}")
-    print(f"  Slurm:    sbatch {result.scripts.submit_sbatch}   "
-          f"(LSDYNA or [solver] executable; resubmit to run unfinished cases)")
+    print(f"  Slurm:    cd {out} && sbatch {result.scripts.submit_sbatch.name}   "
+          f"(LSDYNA or [solver] executable; resubmit to run unfinished cases, stopped "
+          f"ones restart from their d3dump)")
     print(f"  local:    {result.scripts.run_local}")
     return 0

@@ -333,8 +333,8 @@ class SolverSection(Section):
     executable: str | None = param(None, rule="optional_text",
                                    doc="LS-DYNA executable, used when the LSDYNA environment "
                                        "variable is not set (the variable takes precedence).")
-    ncpu: int = param(2, minimum=1, doc="ncpu= of run_local.sh (SMP threads or, with a "
-                                        "launcher, MPP ranks).")
+    ncpu: int = param(2, minimum=1, doc="run_local.sh: MPI ranks (mpp, hybrid) or SMP "
+                                        "threads (smp, ncpu=).")
     memory: str = param("200m", rule="text", doc="LS-DYNA memory= words, e.g. 200m.")
     memory2: str | None = param(None, rule="optional_text",
                                 doc="LS-DYNA memory2= words (MPP and hybrid: memory of every "
@@ -345,8 +345,9 @@ class SolverSection(Section):
                               "OpenMP threads, ncpu=-threads) or smp (one process, "
                               "ncpu=threads, no MPI launcher).")
     threads: int = param(1, minimum=1,
-                         doc="run_local.sh: OpenMP threads per rank (hybrid) or SMP threads "
-                             "(smp); the Slurm script uses hpc.cpus_per_task.")
+                         doc="run_local.sh, hybrid: OpenMP threads per rank (ncpu=-threads; "
+                             "smp uses ncpu threads); the Slurm script uses "
+                             "hpc.cpus_per_task.")
     release: str = param("R13.1", choices=LSDYNA_RELEASES,
                          doc="LS-DYNA release the deck targets: cards and fields it lacks "
                              "are left out or refused (docs/lsdyna_decks.md, release "

@@ -43,8 +43,8 @@ from .deck import Deck
 from .releases import apply_release
 from .units import UnitSystem, unit_system
 
-__all__ = ["BUILDERS", "IDS", "build_deck", "build_finite_mass_deck",
-           "build_infinite_mass_deck", "coupling_nquad"]
+__all__ = ["BUILDERS", "IDS", "build_deck", "build_empty_tunnel_deck",
+           "build_finite_mass_deck", "build_infinite_mass_deck", "coupling_nquad"]
 
 #: Include file names.
 STRUCTURE_FILE = "structure.k"
@@ -705,10 +705,37 @@ def build_finite_mass_deck(cfg, structure: StructureMesh, air_box: AirBoxMesh) -
     return _Builder(cfg, structure, air_box).build()
 
 
+def build_empty_tunnel_deck(cfg, structure: StructureMesh, air_box: AirBoxMesh) -> Deck:
+    """The infinite-mass wind tunnel of ``cfg`` without the structure: the same air box,
+    inflow, outflow and numerical set-up, the air in d3plot, ENDTIM =
+    ``run.empty_tunnel_end_time_s``. A cheap first run that shows whether u = V and
+    p = PREF hold across the box (``parafsi post`` reports the deviation).
+
+    Parameters
+    ----------
+    cfg : parafsi.config.CaseConfig
+        The case (SI); any other ``case.kind`` is replaced by ``empty_tunnel``.
+    structure : StructureMesh
+        The structure mesh of the case (not written; its node count offsets the air-box
+        node ids so they equal those of the infinite-mass deck).
+    air_box : AirBoxMesh
+        The ALE air box.
+
+    Returns
+    -------
+    Deck
+        Not yet written: ``deck.write(directory)``.
+    """
+    if cfg.case.kind != "empty_tunnel":
+        cfg = cfg.with_value("case.kind", "empty_tunnel")
+    return _Builder(cfg, structure, air_box).build()
+
+
 #: Case kind -> deck builder (the registry :func:`build_deck` and the CLI read).
 BUILDERS: Mapping[str, Callable[..., Deck]] = MappingProxyType({
     "infinite_mass": build_infinite_mass_deck,
     "finite_mass": build_finite_mass_deck,
+    "empty_tunnel": build_empty_tunnel_deck,
 })
 
 

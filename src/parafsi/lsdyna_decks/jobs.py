@@ -8,9 +8,16 @@ case ids given as arguments). Both
   ``N o r m a l    t e r m i n a t i o n`` (and, when a custom command is used, whose
   ``embedded_result.json`` has ``"status": "normal"``), so a resubmission reruns only the rest;
   ``PARAFSI_FORCE=1`` reruns everything;
-* run LS-DYNA as ``<launcher> <solver> i=main.k ncpu=<n> memory=<words>`` inside the case
-  directory, the solver being ``$LSDYNA`` or else ``[solver] executable``, with a clear
-  message when neither is set;
+* run LS-DYNA inside the case directory with the command line of ``solver.parallel``
+  (:func:`solver_command`: mpp ``srun $SOLVER memory= memory2=``, hybrid ``... ncpu=-N``
+  with OMP_NUM_THREADS, smp ``$SOLVER ncpu=N memory=`` without a launcher), the solver
+  being ``$LSDYNA`` or else ``[solver] executable``, with a clear message when neither is
+  set;
+* restart a case that stopped without an error (wall time, node failure) from its latest
+  ``d3dumpNN`` (``r=d3dumpNN``); a case that ended in an error, or ``PARAFSI_FORCE=1``,
+  starts again at t = 0;
+* hold no absolute path: ``run_local.sh`` finds its folder from its own location and
+  ``submit.sbatch`` uses the folder it is submitted from, so a copied folder runs as is;
 * run ``$PARAFSI_SOLVER_CMD <case dir>`` instead when that variable is set (for example
   ``parafsi solve --backend embedded``); :func:`write_job_scripts` ``command=`` makes such a
   command the default.
@@ -19,14 +26,14 @@ case ids given as arguments). Both
 from __future__ import annotations
 
 import os
-import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
 from .._io import atomic_write_text
 
-__all__ = ["NORMAL_TERMINATION", "RUN_LOCAL", "SUBMIT_SBATCH", "JobScripts",
-           "render_run_local", "render_submit_sbatch", "write_job_scripts"]
+__all__ = ["ERROR_TERMINATION", "NORMAL_TERMINATION", "RUN_LOCAL", "SUBMIT_SBATCH",
+           "JobScripts", "render_run_local", "render_submit_sbatch", "solver_command",
+           "write_job_scripts"]
 
 #: File names of the scripts in a sweep directory.
 SUBMIT_SBATCH = "submit.sbatch"
@@ -53,8 +60,13 @@ class JobScripts:
     run_local: Path
 
 
+#: What LS-DYNA writes to d3hsp/messag at an error end.
+ERROR_TERMINATION = "E r r o r   t e r m i n a t i o n"
+
+
 def _functions(*, solver_default: str, command: str | None) -> str:
-    """Shell functions shared by both scripts: finished(), skip() and solve()."""
+    """Shell functions shared by both scripts: finished(), skip(), latest_dump(),
+    error_end() and solve()."""
     cmd_default = "" if command is None else command
     return f'''# --- shared by submit.sbatch and run_local.sh ------------------------------------
 PARAFSI_SOLVER_CMD="${{PARAFSI_SOLVER_CMD-{_dq(cmd_default)}}}"
@@ -76,8 +88,31 @@ skip() {{  # $1 = case directory; true when it need not run (PARAFSI_FORCE=1 rer
   [ "${{PARAFSI_FORCE:-0}}" != 1 ] && finished "$1"
 }}
 
-solve() {{  # $1 = case directory, $2 = launcher, $3 = ncpu, $4 = memory
-  local d=$1 launcher=$2 ncpu=$3 memory=$4
+error_end() {{  # $1 = case directory; true when its last run stopped with an error
+  local d=$1 f
+  for f in "$d/d3hsp" "$d/messag" "$d/mes0000"; do
+    if [ -f "$f" ] && grep -q "{ERROR_TERMINATION}" "$f"; then return 0; fi
+  done
+  return 1
+}}
+
+latest_dump() {{  # $1 = case directory; prints the newest restart dump (d3dumpNN) or nothing
+  local d=$1 f name n best="" bestn=-1
+  for f in "$d"/d3dump[0-9][0-9]*; do
+    [ -e "$f" ] || continue
+    name=${{f##*/}}
+    name=${{name%%.*}}            # MPP: d3dump07.0003 (one file per rank) -> d3dump07
+    n=${{name#d3dump}}
+    case $n in *[!0-9]*|"") continue ;; esac
+    n=$((10#$n))
+    if [ "$n" -gt "$bestn" ]; then bestn=$n; best=$name; fi
+  done
+  if [ -n "$best" ]; then echo "$best"; fi
+}}
+
+solve() {{  # $1 = case directory, then the LS-DYNA command line without i= / r=
+  local d=$1 input=i=main.k dump
+  shift
   if [ -n "$PARAFSI_SOLVER_CMD" ]; then
     echo "parafsi: $PARAFSI_SOLVER_CMD $d"
     # word splitting of the command line is intended
@@ -89,8 +124,19 @@ solve() {{  # $1 = case directory, $2 = launcher, $3 = ncpu, $4 = memory
          "executable in the case file), or PARAFSI_SOLVER_CMD for another backend" >&2
     return 3
   fi
-  echo "parafsi: (cd $d && $launcher $SOLVER i=main.k ncpu=$ncpu memory=$memory)"
-  (cd "$d" && eval "$launcher" '"$SOLVER"' i=main.k "ncpu=$ncpu" "memory=$memory")
+  if [ "${{PARAFSI_FORCE:-0}}" = 1 ]; then
+    rm -f "$d"/d3dump[0-9][0-9]*      # a forced rerun starts at t = 0
+  else
+    dump=$(latest_dump "$d")
+    # a run that stopped without an error (wall time, node failure) restarts from its
+    # latest dump; one that ended in an error starts again at t = 0
+    if [ -n "$dump" ] && ! error_end "$d"; then
+      input="r=$dump"
+      echo "parafsi: $d did not finish; restarting from $dump"
+    fi
+  fi
+  echo "parafsi: (cd $d && $* $input)"
+  (cd "$d" && "$@" "$input")
 }}
 '''
 
@@ -107,21 +153,62 @@ def _header(title: str, n_cases: int, name: str) -> str:
             f"sweep {name} (one per data row of manifest.csv).")
 
 
-def render_submit_sbatch(cfg, *, n_cases: int, sweep_dir: str | os.PathLike,
-                         command: str | None = None) -> str:
+def solver_command(*, parallel: str, launcher: str, ranks: int, threads: int, memory: str,
+                   memory2: str | None) -> tuple[str, dict[str, str]]:
+    """The LS-DYNA command line (without ``i=``/``r=``) and environment of one mode.
+
+    Parameters
+    ----------
+    parallel : {"mpp", "hybrid", "smp"}
+        ``mpp``: ``<launcher> $SOLVER memory= [memory2=]`` (the ranks come from the
+        launcher; ncpu= is not written, pure MPP ignores it); ``hybrid``: ``<launcher>
+        $SOLVER ncpu=-<threads> ...`` with OMP_NUM_THREADS (ranks x threads); ``smp``:
+        ``$SOLVER ncpu=<threads> memory=`` (one process, no launcher, no memory2).
+    launcher : str
+        MPI launcher text (``srun``, ``mpirun -np 4``), used by mpp and hybrid.
+    ranks : int
+        MPI ranks (only for the message of an empty launcher).
+    threads : int
+        OpenMP threads per rank (hybrid) or SMP threads (smp).
+    memory, memory2 : str
+        LS-DYNA memory= and memory2= words; memory2 None is not written.
+
+    Returns
+    -------
+    command : str
+        Shell words, ``"$SOLVER"`` standing for the executable.
+    env : dict of str to str
+        Variables to export before it (``OMP_NUM_THREADS``).
+    """
+    mem = [f"memory={memory}"]
+    if parallel == "smp":
+        return " ".join(['"$SOLVER"', f"ncpu={threads}", *mem]), {
+            "OMP_NUM_THREADS": str(threads)}
+    if memory2:
+        mem.append(f"memory2={memory2}")
+    if not launcher.strip():
+        launcher = f"mpirun -np {ranks}"
+    if parallel == "hybrid":
+        return " ".join([launcher, '"$SOLVER"', f"ncpu=-{threads}", *mem]), {
+            "OMP_NUM_THREADS": str(threads)}
+    return " ".join([launcher, '"$SOLVER"', *mem]), {}
+
+
+def render_submit_sbatch(cfg, *, n_cases: int, command: str | None = None) -> str:
     """Text of ``submit.sbatch`` for ``n_cases`` manifest rows (settings from ``cfg.hpc``,
-    ``cfg.solver``); ``sweep_dir`` is written as the job's working directory.
+    ``cfg.solver``). It holds no path: submitted from the sweep folder (``cd OUT && sbatch
+    submit.sbatch``, or ``sbatch --chdir=OUT OUT/submit.sbatch``) it works wherever the
+    folder was copied.
 
     Parameters
     ----------
     cfg : parafsi.config.CaseConfig
         Any case of the sweep: its [hpc] section gives the Slurm settings (job name, nodes,
-        tasks, time, memory, partition, account, launcher, setup line) and its [solver]
-        section the executable and memory; ``case.name`` names the sweep.
+        tasks, CPUs per task, time, memory, partition, account, launcher, setup line) and
+        its [solver] section the executable, parallel mode and memory; ``case.name`` names
+        the sweep.
     n_cases : int
         Number of manifest data rows: the job array is ``1-n_cases``.
-    sweep_dir : str or os.PathLike
-        The sweep directory; written, resolved to an absolute path, as ``--chdir``.
     command : str, optional
         Default for PARAFSI_SOLVER_CMD (e.g. ``"parafsi solve --backend embedded"``);
         default: None (the script runs LS-DYNA).
@@ -133,21 +220,28 @@ def render_submit_sbatch(cfg, *, n_cases: int, sweep_dir: str | os.PathLike,
     """
     h, sv = cfg.hpc, cfg.solver
     array = f"1-{n_cases}" + (f"%{h.max_concurrent}" if h.max_concurrent else "")
+    smp = sv.parallel == "smp"
+    threads = h.cpus_per_task
+    cmd, env = solver_command(parallel=sv.parallel, launcher=h.launcher, ranks=h.ntasks,
+                              threads=threads, memory=sv.memory, memory2=sv.memory2)
     lines = [
         _header("Slurm job array", n_cases, cfg.case.name),
-        "#   sbatch submit.sbatch       submit (again): finished cases are skipped",
-        "#   sbatch --array=3,5 submit.sbatch   only some rows",
+        "#   cd <this folder> && sbatch submit.sbatch   submit (again): finished cases are",
+        "#                                              skipped, stopped ones restart",
+        "#   sbatch --chdir=DIR DIR/submit.sbatch       the same from anywhere",
+        "#   sbatch --array=3,5 submit.sbatch           only some rows",
         "#   PARAFSI_SOLVER_CMD='parafsi solve --backend embedded' sbatch submit.sbatch",
         "#                                      another backend, run as CMD <case dir>",
+        f"# LS-DYNA {sv.release}, {sv.parallel}: {_mode_text(sv.parallel, h.ntasks, threads)}",
         f"#SBATCH --job-name={h.job_name or cfg.case.name}",
         f"#SBATCH --array={array}",
         f"#SBATCH --nodes={h.nodes}",
-        f"#SBATCH --ntasks={h.ntasks}",
+        f"#SBATCH --ntasks={1 if smp else h.ntasks}",
+        *([f"#SBATCH --cpus-per-task={threads}"] if sv.parallel != "mpp" else []),
         f"#SBATCH --time={h.time_limit}",
         f"#SBATCH --mem={h.memory}",
         f"#SBATCH --partition={h.partition}",
         *([f"#SBATCH --account={h.account}"] if h.account else []),
-        f"#SBATCH --chdir={Path(sweep_dir).resolve()}",
         f"#SBATCH --output={LOG_DIR}/%x_%A_%a.out",
         "#SBATCH --export=ALL",
         "set -uo pipefail",
@@ -156,6 +250,11 @@ def render_submit_sbatch(cfg, *, n_cases: int, sweep_dir: str | os.PathLike,
         "# --- this array task ------------------------------------------------------------------",
         'SWEEP_DIR="${PARAFSI_SWEEP_DIR:-$(pwd)}"',
         'MANIFEST="$SWEEP_DIR/manifest.csv"',
+        'if [ ! -f "$MANIFEST" ]; then',
+        '  echo "parafsi: no manifest.csv in $SWEEP_DIR: submit from the sweep folder (cd' \
+        ' DIR && sbatch submit.sbatch, or sbatch --chdir=DIR DIR/submit.sbatch)" >&2',
+        "  exit 2",
+        "fi",
         'TASK="${SLURM_ARRAY_TASK_ID:?submit with sbatch (a job array); run_local.sh runs '
         'locally}"',
         "CASE_REL=$(awk -F, -v n=\"$TASK\" 'NR == n + 1 { print $2; exit }' \"$MANIFEST\")",
@@ -169,7 +268,8 @@ def render_submit_sbatch(cfg, *, n_cases: int, sweep_dir: str | os.PathLike,
         "  exit 0",
         "fi",
         *([h.setup] if h.setup else []),
-        f'solve "$CASE_DIR" {shlex.quote(h.launcher)} {h.ntasks} {sv.memory}',
+        *[f"export {k}={v}" for k, v in env.items()],
+        f'solve "$CASE_DIR" {cmd}',
         "rc=$?",
         'if finished "$CASE_DIR"; then',
         '  echo "parafsi: $CASE_REL ended normally"',
@@ -182,14 +282,24 @@ def render_submit_sbatch(cfg, *, n_cases: int, sweep_dir: str | os.PathLike,
     return "\n".join(lines)
 
 
+def _mode_text(parallel: str, ranks: int, threads: int) -> str:
+    if parallel == "smp":
+        return f"one process with {threads} thread(s)"
+    if parallel == "hybrid":
+        return f"{ranks} MPI rank(s) x {threads} OpenMP thread(s)"
+    return f"{ranks} MPI rank(s)"
+
+
 def render_run_local(cfg, *, n_cases: int, command: str | None = None) -> str:
-    """Text of ``run_local.sh`` (settings from ``cfg.solver``).
+    """Text of ``run_local.sh`` (settings from ``cfg.solver``); it finds its sweep folder
+    from its own location, so it runs wherever the folder was copied.
 
     Parameters
     ----------
     cfg : parafsi.config.CaseConfig
-        Any case of the sweep: its [solver] section gives the executable, launcher, CPU
-        count and memory; ``case.name`` names the sweep.
+        Any case of the sweep: its [solver] section gives the executable, parallel mode,
+        launcher, CPU count (ranks, or SMP threads), threads per rank and memory;
+        ``case.name`` names the sweep.
     n_cases : int
         Number of manifest data rows (recorded in the script header).
     command : str, optional
@@ -202,19 +312,25 @@ def render_run_local(cfg, *, n_cases: int, command: str | None = None) -> str:
         The script text.
     """
     sv = cfg.solver
-    launcher = sv.launcher or ""
+    threads = sv.ncpu if sv.parallel == "smp" else sv.threads
+    cmd, env = solver_command(parallel=sv.parallel, launcher=sv.launcher or "",
+                              ranks=sv.ncpu, threads=threads, memory=sv.memory,
+                              memory2=sv.memory2)
     lines = [
         _header("sequential local runner", n_cases, cfg.case.name),
         "#   ./run_local.sh              every unfinished case, in manifest order",
         "#   ./run_local.sh CASE_ID ...  only these cases",
         "#   PARAFSI_SOLVER_CMD='parafsi solve --backend embedded' ./run_local.sh",
+        "# A case that stopped without an error restarts from its latest d3dump.",
         "# Exit code: 0 when every case ended normally (or was already finished), else 1.",
+        f"# LS-DYNA {sv.release}, {sv.parallel}: {_mode_text(sv.parallel, sv.ncpu, threads)}",
         "set -uo pipefail",
         "",
         _functions(solver_default=sv.executable or "", command=command),
         "# --- all cases ----------------------------------------------------------------------",
         'SWEEP_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"',
         'MANIFEST="$SWEEP_DIR/manifest.csv"',
+        *[f"export {k}={v}" for k, v in env.items()],
         "mapfile -t ROWS < <(tail -n +2 \"$MANIFEST\" | cut -d, -f1,2)",
         "failed=0",
         'for row in "${ROWS[@]}"; do',
@@ -225,8 +341,7 @@ def render_run_local(cfg, *, n_cases: int, command: str | None = None) -> str:
         '    echo "parafsi: $case_id already ended normally; skipped"',
         "    continue",
         "  fi",
-        f'  if ! solve "$SWEEP_DIR/$rel" {shlex.quote(launcher)} {sv.ncpu} {sv.memory} '
-        '|| ! finished "$SWEEP_DIR/$rel"; then',
+        f'  if ! solve "$SWEEP_DIR/$rel" {cmd} || ! finished "$SWEEP_DIR/$rel"; then',
         '    echo "parafsi: $case_id did not end normally" >&2',
         "    failed=$((failed + 1))",
         "  fi",
@@ -259,7 +374,7 @@ def write_job_scripts(cfg, sweep_dir: str | os.PathLike, *, n_cases: int,
     d = Path(sweep_dir)
     (d / LOG_DIR).mkdir(parents=True, exist_ok=True)
     sb = atomic_write_text(d / SUBMIT_SBATCH, render_submit_sbatch(
-        cfg, n_cases=n_cases, sweep_dir=d, command=command))
+        cfg, n_cases=n_cases, command=command))
     rl = atomic_write_text(d / RUN_LOCAL, render_run_local(cfg, n_cases=n_cases,
                                                            command=command))
     for p in (sb, rl):

@@ -1177,7 +1177,8 @@ class DatabaseBinaryD3dump(Keyword):
     cycl: float
 
 
-_ASCII_CARD = (Card((_f("dt"), _i("binary"), _i("lcur", ref="curve"), _i("ioopt"))),)
+_ASCII_CARD = (Card((_f("dt"), _i("binary"), _i("lcur", ref="curve"),
+                    _i("ioopt", zero_default=1))),)
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)

@@ -60,6 +60,9 @@ class CaseDeck:
     long_format : bool
     size_bytes : int
     report : CheckReport
+    cost : dict
+        The cost preview (:func:`~.cost.estimate_cost`: time step, cycles, cells x cycles,
+        memory), also in case.json under ``deck.cost``.
     """
 
     case_id: str
@@ -70,6 +73,7 @@ class CaseDeck:
     long_format: bool
     size_bytes: int
     report: CheckReport
+    cost: dict[str, Any]
 
 
 @dataclass(frozen=True, slots=True)
@@ -146,17 +150,26 @@ def write_case_deck(cfg, directory: str | os.PathLike, *, structure=None, air_bo
     write_case_json(d, cfg, deck_checksum_sha256=rendered.checksum, extra=extra)
     return CaseDeck(case_id=cfg.case_id, kind=cfg.case.kind, directory=d, files=files,
                     checksum=rendered.checksum, long_format=rendered.long_format,
-                    size_bytes=rendered.size_bytes(), report=report)
+                    size_bytes=rendered.size_bytes(), report=report,
+                    cost=dict(deck.info["cost"]))
 
 
-def manifest_rows(sweep: Sweep) -> tuple[list[str], list[list[Any]]]:
-    """Header and rows of manifest.csv: case_id, directory, kind, then the swept keys.
+#: Cost-preview columns of manifest.csv (after the swept keys), from ``deck.cost``.
+COST_COLUMNS = ("timestep_s", "cycles", "cells_x_cycles", "memory_gb")
+
+
+def manifest_rows(sweep: Sweep, costs: dict[str, dict[str, Any]] | None = None
+                  ) -> tuple[list[str], list[list[Any]]]:
+    """Header and rows of manifest.csv: case_id, directory, kind, the swept keys, then the
+    cost preview (:data:`COST_COLUMNS`) when ``costs`` is given.
 
     Parameters
     ----------
     sweep : parafsi.config.Sweep
         The expansion of a case file (``load_sweep``); its axes other than ``case.kind``
         become the extra columns.
+    costs : dict, optional
+        Case id -> cost preview (:attr:`CaseDeck.cost`); default: None (no cost columns).
 
     Returns
     -------
@@ -167,10 +180,13 @@ def manifest_rows(sweep: Sweep) -> tuple[list[str], list[list[Any]]]:
         directory, the case id), its kind and its value of each swept key.
     """
     keys = [k for k, _ in sweep.axes if k != "case.kind"]
+    extra = list(COST_COLUMNS) if costs is not None else []
     rows = []
     for cfg in sweep.cases():
-        rows.append([cfg.case_id, cfg.case_id, cfg.case.kind, *(cfg.value(k) for k in keys)])
-    return ["case_id", "directory", "kind", *keys], rows
+        cost = [costs[cfg.case_id][c] for c in extra] if costs is not None else []
+        rows.append([cfg.case_id, cfg.case_id, cfg.case.kind, *(cfg.value(k) for k in keys),
+                     *cost])
+    return ["case_id", "directory", "kind", *keys, *extra], rows
 
 
 def _manifest_text(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
@@ -217,7 +233,7 @@ def write_sweep(sweep: Sweep, directory: str | os.PathLike, *,
             done += 1
             if progress is not None:
                 progress(done, len(cases))
-    header, rows = manifest_rows(sweep)
+    header, rows = manifest_rows(sweep, {k: v.cost for k, v in decks.items()})
     manifest = atomic_write_text(out / MANIFEST, _manifest_text(header, rows))
     scripts = write_job_scripts(sweep.base, out, n_cases=len(cases), command=command)
     return SweepDecks(directory=out, cases=tuple(decks[c.case_id] for c in cases),
