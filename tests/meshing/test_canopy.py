@@ -7,8 +7,14 @@ import math
 import numpy as np
 import pytest
 
+from parafsi import ParameterError
 from parafsi.meshing import build_structure_mesh, mesh_report
-from parafsi.meshing.gores import build_reference_canopy, half_gore_divisions, strip_cells
+from parafsi.meshing.gores import (
+    build_reference_canopy,
+    half_gore_divisions,
+    strip_cells,
+    transition_cells,
+)
 from parafsi.meshing.quality import shell_areas
 
 from .conftest import small_case
@@ -95,14 +101,57 @@ def test_element_size_and_quads(paper_structure, paper_fm):
     for name in ("disk", "band"):
         cells = paper_structure.part(name).cells
         e = np.linalg.norm(ref[cells] - ref[np.roll(cells, -1, axis=1)], axis=2)
-        # transition quads are slightly skewed: their slanted side is at most 2 % longer
-        assert e.max() <= 1.02 * h
-    disk = paper_structure.part("disk")
-    assert paper_structure.part("band").n_triangles == 0
-    # triangles only at ring transitions: one per half-gore per added segment
-    added = int(layout.ring_divisions[-1] - layout.ring_divisions[0])
-    assert disk.n_triangles == 2 * paper_fm.geometry.n_gores * added
-    assert disk.n_triangles < 0.05 * disk.n_cells
+        # the 1-to-3 transition quads are skewed: a ring-to-ring side spans the row and up
+        # to a quarter of a half-gore's inner segment, at most 8 % longer than h
+        assert e.max() <= 1.08 * h
+    # the ring divisions grow in even steps (an all-quad strip needs an even number of
+    # boundary edges), at most tripling
+    d = np.diff(layout.ring_divisions)
+    assert np.all(d % 2 == 0) and np.all(d >= 0)
+    assert np.all(layout.ring_divisions[1:] <= 3 * layout.ring_divisions[:-1])
+
+
+def test_no_canopy_shell_is_degenerate(paper_structure):
+    # a degenerate quad (a repeated node) is what *CONTROL_SHELL ESORT turns into a
+    # bending triangle: the canopy with a vent has none, and every quad is convex
+    ref = paper_structure.reference_points_m
+    for name in ("disk", "band"):
+        part = paper_structure.part(name)
+        assert part.n_triangles == 0
+        assert np.all([len(set(c)) == 4 for c in part.cells.tolist()])
+        q = ref[part.cells]
+        v = np.roll(q, -1, axis=1) - q
+        w = np.roll(q, 1, axis=1) - q
+        ang = np.degrees(np.arccos(np.einsum("ijk,ijk->ij", v, w)
+                                   / np.linalg.norm(v, axis=2) / np.linalg.norm(w, axis=2)))
+        assert ang.min() > 30.0 and ang.max() < 160.0, (name, ang.min(), ang.max())
+        # convex and consistently oriented: the normals at the four corners agree
+        n = np.cross(v, w)
+        assert np.all(np.einsum("ijk,ik->ij", n, n[:, 0]) < 0) or np.all(
+            np.einsum("ijk,ik->ij", n, n[:, 0]) > 0)
+
+
+@pytest.mark.parametrize(("m_low", "m_high"), [(1, 1), (1, 3), (2, 4), (2, 6), (3, 5),
+                                               (4, 4), (5, 9)])
+@pytest.mark.parametrize("mirrored", [False, True])
+def test_transition_cells_are_quads_that_tile_the_strip(m_low, m_high, mirrored):
+    quads, interior = transition_cells(m_low, m_high, mirrored=mirrored)
+    k = (m_high - m_low) // 2
+    assert len(quads) == m_low + 3 * k and len(interior) == 2 * k
+    # each inner and outer segment is the edge of exactly one quad, each interior edge of two
+    edges = {}
+    for q in quads:
+        assert len(set(q)) == 4
+        for a, b in zip(q, q[1:] + q[:1], strict=True):
+            edges[frozenset((a, b))] = edges.get(frozenset((a, b)), 0) + 1
+    inner = {frozenset((b, b + 1)) for b in range(m_low)}
+    outer = {frozenset((-(s + 1), -(s + 2))) for s in range(m_high)}
+    for e, n in edges.items():
+        assert n == (1 if e in inner | outer or e in
+                     ({frozenset((0, -1)), frozenset((m_low, -(m_high + 1)))}) else 2)
+    assert all(0.0 < u < 1.0 for _, u, _ in interior)
+    with pytest.raises(ParameterError, match="even"):
+        transition_cells(2, 5, mirrored=False)
 
 
 def test_cells_are_ordered_gore_by_gore(paper_structure, paper_fm):

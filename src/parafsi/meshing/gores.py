@@ -3,10 +3,14 @@
 The disk is meshed on rings: ring ``j`` at radius ``r_j`` (uniform from the vent circle to
 the disk edge, so the vent and edge nodes lie *on* the circles) carries ``m_j`` segments per
 half-gore; the 2 n_gores radial crease lines (gore seams at even, gore centrelines at odd
-crease indices) are mesh lines. Each half-gore is meshed with quads; where ``m`` grows from
-one ring to the next a triangle is unavoidable (one per added segment), placed mirror-
-symmetrically in the two halves of a gore. The band is a structured grid of quads with the
-same azimuthal nodes as the disk edge. Cells are ordered gore by gore.
+crease indices) are mesh lines. Each half-gore is meshed with quads only: ``m`` grows from
+one ring to the next in steps of two (an all-quad strip needs an even number of boundary
+edges), each step of two by a 1-to-3 template (:func:`transition_cells`: the inner segment
+splits into three outer ones through two interior nodes halfway between the rings), placed
+mirror-symmetrically in the two halves of a gore. So the canopy has no degenerate quad
+(which *CONTROL_SHELL ESORT would turn into a bending triangle) except the fan around the
+centre node of a canopy without vent. The band is a structured grid of quads with the same
+azimuthal nodes as the disk edge. Cells are ordered gore by gore.
 
 Everything here works in a canopy-local frame (disk centre at the origin of the disk plane,
 band top at z = 0); :mod:`parafsi.meshing.structure` places it in the deck frame.
@@ -23,7 +27,13 @@ from numpy.typing import NDArray
 from .._exceptions import ParameterError
 from .geometry import DgbGeometry
 
-__all__ = ["CanopyLayout", "build_reference_canopy", "half_gore_divisions", "strip_cells"]
+__all__ = ["CanopyLayout", "build_reference_canopy", "even_growth", "half_gore_divisions",
+           "strip_cells", "transition_cells"]
+
+#: Local code of the i-th interior node of a transition strip (see transition_cells).
+_INTERIOR = 1 << 30
+#: Radial position of the transition's interior nodes between the rings (0 inner, 1 outer).
+_INTERIOR_V = 0.5
 
 
 def half_gore_divisions(radius_m: NDArray[np.float64] | float, *, n_gores: int,
@@ -98,6 +108,92 @@ def strip_cells(m_low: int, m_high: int, *, mirrored: bool) -> tuple[list[tuple[
     return quads, tris
 
 
+def even_growth(m: NDArray[np.int64], first: int = 0) -> NDArray[np.int64]:
+    """Ring divisions from ``first`` on that grow by an even number per ring, at most
+    tripling (what :func:`transition_cells` can mesh with quads): each ring gets at least
+    the divisions it asks for, rounded up to the next even step.
+
+    Parameters
+    ----------
+    m : numpy.ndarray of int
+        Requested segments per half-gore per ring, non-decreasing.
+    first : int, default: 0
+        First ring that takes part (1 for a centre node at ring 0).
+
+    Returns
+    -------
+    numpy.ndarray of int
+        The adjusted divisions (a copy).
+    """
+    out = np.array(m, dtype=np.int64)
+    for j in range(first + 1, out.size):
+        d = max(int(out[j]), int(out[j - 1])) - int(out[j - 1])
+        d = min(d + d % 2, 2 * int(out[j - 1]))
+        out[j] = out[j - 1] + d
+    return out
+
+
+def transition_cells(m_low: int, m_high: int, *, mirrored: bool
+                     ) -> tuple[list[tuple[int, ...]], list[tuple[int, float, float]]]:
+    """All-quad cells of one half-gore strip between a ring of ``m_low`` and one of
+    ``m_high = m_low + 2k`` segments.
+
+    Each of ``k`` inner segments ``b .. b+1`` (spread evenly; mirrored for the second half
+    of a gore) meets three outer segments ``s .. s+3`` through two interior nodes q1, q2:
+    quads ``(b, t_s, t_s+1, q1)``, ``(q1, t_s+1, t_s+2, q2)``, ``(q2, t_s+2, t_s+3, b+1)``
+    and ``(b, q1, q2, b+1)``; every other inner segment is a plain quad
+    ``(b, t_s, t_s+1, b+1)``. All quads run inner edge -> outer edge first (meridional
+    n1 -> n2) and counter-clockwise seen from +Z, like :func:`strip_cells`.
+
+    Parameters
+    ----------
+    m_low : int
+        Segments per half-gore on the inner ring, at least 1.
+    m_high : int
+        Segments per half-gore on the outer ring: ``m_low + 2k`` with ``0 <= k <= m_low``.
+    mirrored : bool
+        Place the templates as the mirror image, for the second half-gore of a gore.
+
+    Returns
+    -------
+    quads : list of tuple of int
+        Local codes: inner node ``k`` is ``k``, outer node ``k`` is ``-(k + 1)``, interior
+        node ``i`` is ``_INTERIOR + i``.
+    interior : list of tuple
+        ``(i, u, v)`` of each interior node: its angle as a fraction ``u`` of the half-gore
+        (0 .. 1) and ``v`` = 0.5 (halfway between the rings).
+
+    Raises
+    ------
+    ParameterError
+        When ``m_high - m_low`` is odd, negative or more than ``2 m_low``.
+    """
+    d = m_high - m_low
+    if m_low < 1 or d < 0 or d % 2 or d > 2 * m_low:
+        raise ParameterError(f"transition_cells: need m_high - m_low even, in 0 .. 2 m_low; "
+                             f"got m_low = {m_low}, m_high = {m_high}.")
+    k = d // 2
+    at = {math.floor((i + 0.5) * m_low / k) for i in range(k)} if k else set()
+    if mirrored:
+        at = {m_low - 1 - b for b in at}
+    quads: list[tuple[int, ...]] = []
+    interior: list[tuple[int, float, float]] = []
+    s = 0
+    for b in range(m_low):
+        if b in at:
+            q1, q2 = _INTERIOR + len(interior), _INTERIOR + len(interior) + 1
+            for so, bo in ((s + 1, b + 1 / 3), (s + 2, b + 2 / 3)):
+                interior.append((len(interior), 0.5 * (so / m_high + bo / m_low), 0.5))
+            t = [-(s + 1), -(s + 2), -(s + 3), -(s + 4)]
+            quads += [(b, t[0], t[1], q1), (q1, t[1], t[2], q2), (q2, t[2], t[3], b + 1),
+                      (b, q1, q2, b + 1)]
+            s += 3
+        else:
+            quads.append((b, -(s + 1), -(s + 2), b + 1))
+            s += 1
+    return quads, interior
+
+
 @dataclass(frozen=True, kw_only=True, slots=True)
 class CanopyLayout:
     """Reference canopy nodes and cells in the canopy-local frame, with per-node metadata.
@@ -107,7 +203,8 @@ class CanopyLayout:
     disk_points_m : ndarray (n_disk, 3)
         Disk nodes, disk plane z = 0, centre on the axis [m].
     disk_cells : ndarray (n, 4)
-        Disk shells (triangles as degenerate quads), indices into ``disk_points_m``.
+        Disk shells, all quads (a canopy without vent: its centre fan is triangles written
+        as degenerate quads), indices into ``disk_points_m``.
     disk_panel : ndarray (n_disk,)
         Half-gore panel of each disk node (crease nodes get the panel on their +theta side;
         -1 for a centre node when there is no vent).
@@ -127,7 +224,8 @@ class CanopyLayout:
     ring_divisions : ndarray (n_rings,)
         Segments per half-gore on each ring (0 for a centre node).
     ring_start : ndarray (n_rings + 1,)
-        First disk node index of each ring (and the total).
+        First disk node index of each ring (and the number of ring nodes; the interior
+        nodes of the ring transitions follow them).
     band_divisions : int
         Segments per half-gore around the band (equal to the disk edge's).
     band_rows : int
@@ -170,27 +268,34 @@ class CanopyLayout:
         return 2 * np.asarray(gore, dtype=np.int64) * ring_divisions
 
 
-def _ring_cells(start_low: int, m_low: int, start_high: int, m_high: int, n_half: int
-                ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """Cells between two rings for all half-gores; returns (cells (n, 4), half-gore (n,))."""
+def _transition_ring_cells(start_low: int, m_low: int, start_high: int, m_high: int,
+                           n_half: int, start_int: int
+                           ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64],
+                                      NDArray[np.float64]]:
+    """All-quad cells between two rings for all half-gores, their half-gores, and the
+    interior nodes ``(half-gore, angle fraction)`` numbered from ``start_int``."""
     n_low, n_high = n_half * m_low, n_half * m_high
+    per_half = m_high - m_low                   # interior nodes per half-gore (2 per step)
     out_cells, out_half = [], []
+    int_half = np.repeat(np.arange(n_half, dtype=np.int64), per_half)
+    int_u = np.zeros(n_half * per_half)
     for parity in (0, 1):
-        quads, tris = strip_cells(m_low, m_high, mirrored=bool(parity))
-        local = list(quads) + [(*t, t[-1]) for t in tris]
-        if not local:
-            continue
-        loc = np.array(local, dtype=np.int64)                      # (c, 4) encoded
+        quads, interior = transition_cells(m_low, m_high, mirrored=bool(parity))
+        loc = np.array(quads, dtype=np.int64)                      # (c, 4) encoded
         halves = np.arange(parity, n_half, 2, dtype=np.int64)       # (h,)
-        is_top = loc < 0
-        k = np.where(is_top, -loc - 1, loc)
-        base = np.where(is_top, start_high, start_low)
-        per = np.where(is_top, m_high, m_low)
-        size = np.where(is_top, n_high, n_low)
-        idx = (halves[:, None, None] * per[None] + k[None]) % size[None] + base[None]
+        inner = (loc >= 0) & (loc < _INTERIOR)
+        top = loc < 0
+        k = np.where(top, -loc - 1, np.where(inner, loc, loc - _INTERIOR))
+        ring_idx = ((halves[:, None, None] * np.where(top, m_high, m_low)[None] + k[None])
+                    % np.where(top, n_high, n_low)[None]
+                    + np.where(top, start_high, start_low)[None])
+        int_idx = start_int + halves[:, None, None] * per_half + k[None]
+        idx = np.where((top | inner)[None], ring_idx, int_idx)
         out_cells.append(idx.reshape(-1, 4))
-        out_half.append(np.repeat(halves, len(local)))
-    return np.concatenate(out_cells), np.concatenate(out_half)
+        out_half.append(np.repeat(halves, len(quads)))
+        for i, u, _ in interior:
+            int_u[halves * per_half + i] = u
+    return (np.concatenate(out_cells), np.concatenate(out_half), int_half, int_u)
 
 
 def build_reference_canopy(geometry: DgbGeometry, *, element_size_m: float,
@@ -220,6 +325,7 @@ def build_reference_canopy(geometry: DgbGeometry, *, element_size_m: float,
     m = half_gore_divisions(radii, n_gores=n, element_size_m=element_size_m,
                             max_arc_angle_rad=max_arc_angle_rad)
     centre = r_v == 0.0
+    m = even_growth(m, first=1 if centre else 0)
     counts = n_half * m
     if centre:
         m[0] = 0
@@ -244,8 +350,11 @@ def build_reference_canopy(geometry: DgbGeometry, *, element_size_m: float,
     disk_pts = np.stack([disk_r * np.cos(disk_th), disk_r * np.sin(disk_th),
                          np.zeros_like(disk_r)], axis=1)
 
-    # --- disk cells, ring strip by ring strip (vectorised over half-gores)
+    # --- disk cells, ring strip by ring strip (vectorised over half-gores); the interior
+    # nodes of the transition strips are numbered after every ring node
     cells, halves, rings = [], [], []
+    extra_r, extra_th, extra_panel = [], [], []
+    next_int = int(start[-1])
     for j in range(radii.size - 1):
         if centre and j == 0:
             mh = int(m[1])
@@ -257,11 +366,24 @@ def build_reference_canopy(geometry: DgbGeometry, *, element_size_m: float,
             cells.append(c)
             halves.append(h)
         else:
-            c, h = _ring_cells(int(start[j]), int(m[j]), int(start[j + 1]), int(m[j + 1]),
-                               n_half)
+            c, h, ih, iu = _transition_ring_cells(int(start[j]), int(m[j]), int(start[j + 1]),
+                                                  int(m[j + 1]), n_half, next_int)
             cells.append(c)
             halves.append(h)
+            next_int += ih.size
+            extra_r.append(np.full(ih.size, (1 - _INTERIOR_V) * radii[j]
+                                   + _INTERIOR_V * radii[j + 1]))
+            extra_th.append((ih + iu) * alpha)
+            extra_panel.append(ih)
         rings.append(np.full(len(halves[-1]), j))
+    if extra_r:
+        r_in, th_in = np.concatenate(extra_r), np.concatenate(extra_th)
+        disk_r = np.concatenate([disk_r, r_in])
+        disk_th = np.concatenate([disk_th, th_in])
+        disk_panel = np.concatenate([disk_panel, *extra_panel])
+        disk_pts = np.concatenate([disk_pts, np.stack([r_in * np.cos(th_in),
+                                                       r_in * np.sin(th_in),
+                                                       np.zeros_like(r_in)], axis=1)])
     disk_cells = np.concatenate(cells)
     order = np.lexsort((np.concatenate(rings), np.concatenate(halves) // 2))
     disk_cells = disk_cells[order]
