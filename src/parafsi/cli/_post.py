@@ -180,6 +180,38 @@ def _measure_all(dirs: list[Path], opts: _Options, args: argparse.Namespace
         return out
 
 
+def _tunnel_check(d: Path, out: Path) -> bool:
+    """An empty-tunnel run: print and write its deviation from u = V, p = PREF
+    (``parafsi.postprocess.tunnel``) and return True; any other run: False."""
+    import json
+
+    from .._io import atomic_write_text
+    from ..config import read_case_json
+    from ..postprocess.tunnel import check_empty_tunnel
+
+    try:
+        cfg, _ = read_case_json(d)
+    except Exception:                          # noqa: BLE001 - not a parafsi case folder
+        return False
+    if cfg.case.kind != "empty_tunnel":
+        return False
+    try:
+        check = check_empty_tunnel(d)
+    except ReadError as err:
+        print(f"{cfg.case_id:28s} tunnel   unknown    not readable: {err}")
+        return True
+    s = check.summary()
+    atomic_write_text(out / cfg.case_id / "tunnel_check.json", json.dumps(s, indent=2) + "\n")
+    atomic_write_text(out / cfg.case_id / "tunnel_history.csv", check.history_csv())
+    verdict = "PASS" if check.passed else "FAIL"
+    print(f"{cfg.case_id:28s} tunnel   {verdict:10s} after {s['settled_from_s']:.3g} s "
+          f"({s['n_settled_states']} states): max |u - V| {100 * s['velocity_deviation']:.2f} "
+          f"% of V (tolerance {100 * s['velocity_tolerance']:g} %), max |p - PREF| "
+          f"{100 * s['pressure_deviation']:.1f} % of q (tolerance "
+          f"{100 * s['pressure_tolerance']:g} %)")
+    return True
+
+
 def run(args: argparse.Namespace) -> int:
     """Post-process the runs and write the summary, histories and plots."""
     from ..postprocess import summary_row, write_history, write_summary
@@ -190,6 +222,7 @@ def run(args: argparse.Namespace) -> int:
                     resolution=args.resolution, filter_hz=args.filter_hz)
     out = Path(args.out)
     dirs = expand_run_dirs(args.run_dirs)
+    dirs = [d for d in dirs if not _tunnel_check(d, out)]
     rows = []
     used: set[str] = set()
     n_metrics = 0
