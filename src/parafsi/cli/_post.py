@@ -191,7 +191,7 @@ def _tunnel_check(d: Path, out: Path) -> bool:
 
     try:
         cfg, _ = read_case_json(d)
-    except Exception:                          # noqa: BLE001 - not a parafsi case folder
+    except Exception:
         return False
     if cfg.case.kind != "empty_tunnel":
         return False
