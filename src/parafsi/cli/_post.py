@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .._exceptions import ParameterError, ReadError
+from .._exceptions import ParafsiError, ParameterError, ReadError
 from ._progress import progress_bar
 
 __all__ = ["add_args", "expand_run_dirs", "measure_run", "run"]
@@ -189,10 +189,12 @@ def _tunnel_check(d: Path, out: Path) -> bool:
     from ..config import read_case_json
     from ..postprocess.tunnel import check_empty_tunnel
 
+    if not (d / "case.json").is_file():
+        return False
     try:
         cfg, _ = read_case_json(d)
-    except Exception:
-        return False
+    except (ParafsiError, OSError, ValueError):
+        return False                          # not readable as a parafsi case: post reads it
     if cfg.case.kind != "empty_tunnel":
         return False
     try:
