@@ -142,7 +142,7 @@ def test_array_task_restarts_too(folder, tmp_path):
 def test_parallel_modes_give_their_command_lines(parallel, want_sbatch, want_local, env):
     cfg = tiny_case(solver__parallel=parallel, solver__memory="300m",
                     solver__memory2="80m", solver__ncpu=4, solver__threads=2,
-                    hpc__cpus_per_task=8, hpc__ntasks=16)
+                    solver__launcher="mpirun -np 4", hpc__cpus_per_task=8, hpc__ntasks=16)
     sb = render_submit_sbatch(cfg, n_cases=2)
     rl = render_run_local(cfg, n_cases=2)
     solve_sb = [ln for ln in sb.splitlines() if ln.startswith('solve "$CASE_DIR"')]
@@ -167,6 +167,9 @@ def test_parallel_modes_give_their_command_lines(parallel, want_sbatch, want_loc
     for text in (sb, rl):
         r = subprocess.run([BASH, "-n"], input=text, capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
+    # without a launcher an MPP executable starts as one rank: no guessed mpirun
+    plain = render_run_local(tiny_case(solver__parallel=parallel), n_cases=1)
+    assert "mpirun" not in plain
 
 
 def test_no_machine_path_and_byte_identical_trees(tmp_path):

@@ -60,8 +60,8 @@ def test_runs_the_solver_in_each_case_directory(tmp_path, fake_solver):
     assert [o.status for o in report.outcomes] == ["normal", "normal"]
     assert report.jobs == 1                         # LS-DYNA cases run one at a time
     for d in cases:
-        assert (d / "argv.txt").read_text().split() == ["i=main.k", "ncpu=2",
-                                                        "memory=200m"]
+        # the job scripts' command line of solver.parallel = mpp (no launcher: one rank)
+        assert (d / "argv.txt").read_text().split() == ["memory=200m", "i=main.k"]
         assert Path((d / "cwd.txt").read_text().strip()).resolve() == d.resolve()
         log = (d / "lsdyna.log").read_text()
         assert log.startswith("parafsi: (cd ") and "N o r m a l" in log
@@ -79,9 +79,10 @@ def test_solver_option_wins_over_the_environment(tmp_path, fake_solver, monkeypa
 
 def test_case_executable_used_without_the_environment(tmp_path, fake_solver, monkeypatch):
     monkeypatch.delenv("LSDYNA")
-    d = _deck(tmp_path, solver__executable=str(fake_solver), solver__ncpu=4)
+    d = _deck(tmp_path, solver__executable=str(fake_solver), solver__ncpu=4,
+              solver__parallel="smp")
     assert solve(d, backend="lsdyna").outcomes[0].status == "normal"
-    assert "ncpu=4" in (d / "argv.txt").read_text()
+    assert "ncpu=4" in (d / "argv.txt").read_text()           # smp: ncpu = threads
 
 
 def test_no_solver_is_an_error_before_anything_runs(tmp_path, monkeypatch):
@@ -130,6 +131,17 @@ def test_timeout_kills_the_run(tmp_path, fake_solver, monkeypatch):
     assert outcome.status == "error"
     assert "killed after the 0.5 s time limit" in outcome.message
     assert outcome.wall_time_s < 5.0
+
+
+def test_command_line_follows_the_parallel_mode():
+    assert lsdyna_command("dyna", ncpu=4, memory="300m", parallel="smp") == [
+        "dyna", "ncpu=4", "memory=300m", "i=main.k"]
+    assert lsdyna_command("dyna", ncpu=4, memory="300m", parallel="hybrid", threads=2,
+                          launcher="mpirun -np 4", memory2="50m") == [
+        "mpirun", "-np", "4", "dyna", "ncpu=-2", "memory=300m", "memory2=50m", "i=main.k"]
+    assert lsdyna_command("dyna", ncpu=4, memory="300m", parallel="mpp",
+                          launcher="mpirun -np 4") == [
+        "mpirun", "-np", "4", "dyna", "memory=300m", "i=main.k"]
 
 
 def test_command_line_with_a_launcher():

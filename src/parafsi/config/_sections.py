@@ -333,8 +333,9 @@ class SolverSection(Section):
     executable: str | None = param(None, rule="optional_text",
                                    doc="LS-DYNA executable, used when the LSDYNA environment "
                                        "variable is not set (the variable takes precedence).")
-    ncpu: int = param(2, minimum=1, doc="run_local.sh: MPI ranks (mpp, hybrid) or SMP "
-                                        "threads (smp, ncpu=).")
+    ncpu: int = param(2, minimum=1, doc="run_local.sh and the lsdyna backend: SMP threads "
+                                        "(smp, ncpu=); for mpp/hybrid the ranks are the "
+                                        "launcher's (e.g. 'mpirun -np 2').")
     memory: str = param("200m", rule="text", doc="LS-DYNA memory= words, e.g. 200m.")
     memory2: str | None = param(None, rule="optional_text",
                                 doc="LS-DYNA memory2= words (MPP and hybrid: memory of every "
@@ -354,9 +355,9 @@ class SolverSection(Section):
                              "table). R13.1: the oldest release a public ALE/airbag deck "
                              "was seen running on with every feature parafsi writes.")
     launcher: str | None = param(None, rule="optional_text",
-                                 doc="MPI launcher of run_local.sh for mpp/hybrid, e.g. "
-                                     "'mpirun -np 2'; default 'mpirun -np <ncpu>'. Not used "
-                                     "for smp.")
+                                 doc="MPI launcher of run_local.sh and the lsdyna backend for "
+                                     "mpp/hybrid, e.g. 'mpirun -np 2'; none: the MPP "
+                                     "executable starts as one rank. Not used for smp.")
     timestep_scale_factor: float = param(0.67, low=0.05, high=1.0,
                                          doc="TSSFAC, below the 0.9 default for ALE FSI "
                                              "(0.6-0.8; lsdyna_decks.md 2.1 and 3.4).")

@@ -165,9 +165,10 @@ def solver_command(*, parallel: str, launcher: str, ranks: int, threads: int, me
         $SOLVER ncpu=-<threads> ...`` with OMP_NUM_THREADS (ranks x threads); ``smp``:
         ``$SOLVER ncpu=<threads> memory=`` (one process, no launcher, no memory2).
     launcher : str
-        MPI launcher text (``srun``, ``mpirun -np 4``), used by mpp and hybrid.
+        MPI launcher text (``srun``, ``mpirun -np 4``), used by mpp and hybrid; empty: the
+        executable starts as one MPI rank.
     ranks : int
-        MPI ranks (only for the message of an empty launcher).
+        MPI ranks the launcher starts (recorded for the script header only).
     threads : int
         OpenMP threads per rank (hybrid) or SMP threads (smp).
     memory, memory2 : str
@@ -186,12 +187,13 @@ def solver_command(*, parallel: str, launcher: str, ranks: int, threads: int, me
             "OMP_NUM_THREADS": str(threads)}
     if memory2:
         mem.append(f"memory2={memory2}")
-    if not launcher.strip():
-        launcher = f"mpirun -np {ranks}"
+    # no launcher: the MPP executable starts as a single rank (MPI singleton start); the
+    # number of ranks is the launcher's business, never guessed here
+    head = [launcher.strip()] if launcher.strip() else []
     if parallel == "hybrid":
-        return " ".join([launcher, '"$SOLVER"', f"ncpu=-{threads}", *mem]), {
+        return " ".join([*head, '"$SOLVER"', f"ncpu=-{threads}", *mem]), {
             "OMP_NUM_THREADS": str(threads)}
-    return " ".join([launcher, '"$SOLVER"', *mem]), {}
+    return " ".join([*head, '"$SOLVER"', *mem]), {}
 
 
 def render_submit_sbatch(cfg, *, n_cases: int, command: str | None = None) -> str:

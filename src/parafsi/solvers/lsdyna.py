@@ -1,8 +1,10 @@
 """Run the real LS-DYNA solver in each case directory (backend ``lsdyna``).
 
-Each case runs as ``[<launcher>] <solver> i=main.k ncpu=<n> memory=<words>`` inside its
-directory (the command of the sweep's ``run_local.sh`` and ``submit.sbatch``), with stdout
-and stderr captured in ``lsdyna.log``. The solver is, in this order: the ``solver`` option
+Each case runs with the command line of ``[solver] parallel`` that the sweep's
+``run_local.sh`` uses (:func:`parafsi.lsdyna_decks.jobs.solver_command`: mpp ``<launcher>
+<solver> memory= [memory2=]``, hybrid ``... ncpu=-<threads>`` with OMP_NUM_THREADS, smp
+``<solver> ncpu=<ncpu> memory=``) and ``i=main.k``, inside its directory, with stdout and
+stderr captured in ``lsdyna.log``. The solver is, in this order: the ``solver`` option
 (CLI ``--solver``), the ``LSDYNA`` environment variable, ``[solver] executable`` of the case
 (the order of the job scripts, where ``$LSDYNA`` wins too); ``ncpu``, ``memory`` and
 ``launcher`` come from ``[solver]``.
@@ -94,9 +96,14 @@ def resolve_solver(*, override: str | None = None, case_executable: str | None =
         "--solver PATH; without a licence use --backend embedded.")
 
 
-def lsdyna_command(solver: str, *, ncpu: int, memory: str, launcher: str | None = None
-                   ) -> list[str]:
-    """``[launcher...] solver i=main.k ncpu=<ncpu> memory=<memory>`` as an argument list.
+def lsdyna_command(solver: str, *, ncpu: int, memory: str, launcher: str | None = None,
+                   parallel: str | None = None, threads: int = 1,
+                   memory2: str | None = None) -> list[str]:
+    """The LS-DYNA argument list with ``i=main.k``.
+
+    Without ``parallel``: ``[launcher...] solver i=main.k ncpu=<ncpu> memory=<memory>``.
+    With it: the job scripts' command line of that mode (see the module docstring), so
+    ``parafsi solve --backend lsdyna`` and ``run_local.sh`` launch the same way.
 
     Parameters
     ----------
@@ -108,10 +115,24 @@ def lsdyna_command(solver: str, *, ncpu: int, memory: str, launcher: str | None 
         Memory passed as ``memory=``, in LS-DYNA words, e.g. ``"200m"`` (``[solver] memory``).
     launcher : str, optional
         Command put in front of the solver, split like a shell would (e.g.
-        ``"mpirun -np 4"``; ``[solver] launcher``); default: none.
+        ``"mpirun -np 4"``; ``[solver] launcher``); default: none (with ``parallel`` mpp or
+        hybrid: ``mpirun -np <ncpu>``).
+    parallel : {"mpp", "hybrid", "smp"}, optional
+        ``[solver] parallel``; default: None (the plain form above).
+    threads : int, default: 1
+        OpenMP threads per rank for hybrid (``[solver] threads``).
+    memory2 : str, optional
+        ``memory2=`` words for mpp and hybrid (``[solver] memory2``); default: not written.
     """
-    return [*shlex.split(launcher or ""), solver, f"i={INPUT_FILE}", f"ncpu={ncpu}",
-            f"memory={memory}"]
+    if parallel is None:
+        return [*shlex.split(launcher or ""), solver, f"i={INPUT_FILE}", f"ncpu={ncpu}",
+                f"memory={memory}"]
+    from ..lsdyna_decks.jobs import solver_command
+
+    text, _ = solver_command(parallel=parallel, launcher=launcher or "", ranks=ncpu,
+                             threads=ncpu if parallel == "smp" else threads, memory=memory,
+                             memory2=memory2)
+    return [solver if w == "$SOLVER" else w for w in shlex.split(text)] + [f"i={INPUT_FILE}"]
 
 
 def termination(directory: str | os.PathLike) -> tuple[str, str]:
@@ -179,15 +200,20 @@ def run_case(directory: str | os.PathLike, solver_override: str | None = None,
                                     "case.json)")
         solver, _ = resolve_solver(override=solver_override,
                                    case_executable=cfg.solver.executable)
-        cmd = lsdyna_command(solver, ncpu=cfg.solver.ncpu, memory=cfg.solver.memory,
-                             launcher=cfg.solver.launcher)
+        sv = cfg.solver
+        cmd = lsdyna_command(solver, ncpu=sv.ncpu, memory=sv.memory, launcher=sv.launcher,
+                             parallel=sv.parallel, threads=sv.threads, memory2=sv.memory2)
+        threads = sv.ncpu if sv.parallel == "smp" else sv.threads
+        env = None if sv.parallel == "mpp" else {**os.environ,
+                                                 "OMP_NUM_THREADS": str(threads)}
     except ParafsiError as err:
         return outcome("error", str(err))
     try:
         with open(d / LOG_FILE, "w", encoding="utf-8") as log:
             log.write(f"parafsi: (cd {shlex.quote(str(d))} && {shlex.join(cmd)})\n")
             log.flush()
-            returncode = _run_process_group(cmd, cwd=d, log=log, timeout_s=timeout_s)
+            returncode = _run_process_group(cmd, cwd=d, log=log, timeout_s=timeout_s,
+                                            env=env)
     except subprocess.TimeoutExpired:
         return outcome("error", f"LS-DYNA killed after the {timeout_s:g} s time limit "
                                 f"(see {LOG_FILE})")
@@ -197,11 +223,12 @@ def run_case(directory: str | os.PathLike, solver_override: str | None = None,
     return outcome(status, f"{message} (exit code {returncode})")
 
 
-def _run_process_group(cmd: list[str], *, cwd: Path, log, timeout_s: float | None) -> int:
+def _run_process_group(cmd: list[str], *, cwd: Path, log, timeout_s: float | None,
+                       env: dict[str, str] | None = None) -> int:
     """Run ``cmd`` in its own process group; on timeout or interrupt end the whole group
     (an MPI launcher's ranks too), SIGTERM first, SIGKILL after a grace period."""
     proc = subprocess.Popen(cmd, cwd=cwd, stdout=log, stderr=subprocess.STDOUT,
-                            stdin=subprocess.DEVNULL, start_new_session=True)
+                            stdin=subprocess.DEVNULL, start_new_session=True, env=env)
     try:
         return proc.wait(timeout=timeout_s)
     except BaseException:
