@@ -278,10 +278,16 @@ def test_dbfsi_without_titles_and_missing_family_member_are_said(tmp_path, capsy
 
 
 def test_case_id_rule_is_the_decks_rule():
+    # one rule: the deck writer refuses exactly the ids that post would have to rename
+    from parafsi._exceptions import WriteError
     from parafsi._validation import CASE_ID_RE
-    from parafsi.lsdyna_decks.sweep import _CASE_ID_RE
+    from parafsi.lsdyna_decks import sweep
 
-    assert CASE_ID_RE.pattern == _CASE_ID_RE.pattern
+    assert sweep.CASE_ID_RE is CASE_ID_RE
+    for bad in ("../x", "/abs", ".hidden", "a/b", ""):
+        with pytest.raises(WriteError, match="cannot name a directory"):
+            sweep._check_case_id(bad)
+    assert sweep._check_case_id("paper_dgb_im_v28p6_a5") == "paper_dgb_im_v28p6_a5"
 
 
 def test_secondary_broken_file_is_listed_without_failing(tmp_path, capsys):

@@ -2,7 +2,7 @@
 
 Layout (DESIGN contract 2; docs/formats.md)::
 
-    OUT/manifest.csv          case_id, directory, kind, <swept section.key> ..., deck_sha256
+    OUT/manifest.csv          case_id, directory, kind, <swept section.key> ..., <cost>, deck_sha256
                               (written last: a sweep without it is incomplete)
     OUT/submit.sbatch         Slurm job array (task n = data row n)
     OUT/run_local.sh          sequential local runner
@@ -22,7 +22,6 @@ from __future__ import annotations
 import csv
 import io
 import os
-import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,6 +29,7 @@ from typing import Any
 
 from .._exceptions import WriteError
 from .._io import atomic_write_text
+from .._validation import CASE_ID_RE
 from ..config import CASE_JSON, Sweep, write_case_json
 from ..meshing.cases import MESH_SECTIONS, mesh_groups
 from .builders import IDS, build_deck
@@ -44,7 +44,6 @@ __all__ = ["MANIFEST", "MANIFEST_DIGEST", "MESH_SECTIONS", "CaseDeck", "SweepDec
 MANIFEST = "manifest.csv"
 #: Last manifest column: each case's deck digest (as in its case.json and main.k).
 MANIFEST_DIGEST = "deck_sha256"
-_CASE_ID_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]*$")
 
 
 @dataclass(frozen=True, slots=True)
@@ -62,6 +61,9 @@ class CaseDeck:
     long_format : bool
     size_bytes : int
     report : CheckReport
+    cost : dict
+        The cost preview (:func:`~.cost.estimate_cost`: time step, cycles, cells x cycles,
+        memory), also in case.json under ``deck.cost``.
     """
 
     case_id: str
@@ -72,6 +74,7 @@ class CaseDeck:
     long_format: bool
     size_bytes: int
     report: CheckReport
+    cost: dict[str, Any]
 
 
 @dataclass(frozen=True, slots=True)
@@ -97,7 +100,7 @@ class SweepDecks:
 
 
 def _check_case_id(case_id: str) -> str:
-    if not _CASE_ID_RE.match(case_id):
+    if not CASE_ID_RE.match(case_id):
         raise WriteError(f"Case id {case_id!r} cannot name a directory: use letters, digits "
                          "and . _ + - (set case.name or case.case_id).")
     return case_id
@@ -132,7 +135,7 @@ def write_case_deck(cfg, directory: str | os.PathLike, *, structure=None, air_bo
     """
     deck = build_deck(cfg, structure, air_box)
     rendered = deck.render()
-    report = check_deck(deck, rendered)
+    report = check_deck(deck, rendered, release=cfg.solver.release)
     report.raise_if_failed(f"Deck of case {cfg.case_id!r}")
     d = Path(directory)
     # invalidate the old deck first: without case.json the folder is no case (solve and
@@ -155,17 +158,26 @@ def write_case_deck(cfg, directory: str | os.PathLike, *, structure=None, air_bo
     write_case_json(d, cfg, deck_checksum_sha256=rendered.checksum, extra=extra)
     return CaseDeck(case_id=cfg.case_id, kind=cfg.case.kind, directory=d, files=files,
                     checksum=rendered.checksum, long_format=rendered.long_format,
-                    size_bytes=rendered.size_bytes(), report=report)
+                    size_bytes=rendered.size_bytes(), report=report,
+                    cost=dict(deck.info["cost"]))
 
 
-def manifest_rows(sweep: Sweep) -> tuple[list[str], list[list[Any]]]:
-    """Header and rows of manifest.csv: case_id, directory, kind, then the swept keys.
+#: Cost-preview columns of manifest.csv (after the swept keys), from ``deck.cost``.
+COST_COLUMNS = ("timestep_s", "cycles", "cells_x_cycles", "memory_gb")
+
+
+def manifest_rows(sweep: Sweep, costs: dict[str, dict[str, Any]] | None = None
+                  ) -> tuple[list[str], list[list[Any]]]:
+    """Header and rows of manifest.csv: case_id, directory, kind, the swept keys, then the
+    cost preview (:data:`COST_COLUMNS`) when ``costs`` is given.
 
     Parameters
     ----------
     sweep : parafsi.config.Sweep
         The expansion of a case file (``load_sweep``); its axes other than ``case.kind``
         become the extra columns.
+    costs : dict, optional
+        Case id -> cost preview (:attr:`CaseDeck.cost`); default: None (no cost columns).
 
     Returns
     -------
@@ -176,10 +188,13 @@ def manifest_rows(sweep: Sweep) -> tuple[list[str], list[list[Any]]]:
         directory, the case id), its kind and its value of each swept key.
     """
     keys = [k for k, _ in sweep.axes if k != "case.kind"]
+    extra = list(COST_COLUMNS) if costs is not None else []
     rows = []
     for cfg in sweep.cases():
-        rows.append([cfg.case_id, cfg.case_id, cfg.case.kind, *(cfg.value(k) for k in keys)])
-    return ["case_id", "directory", "kind", *keys], rows
+        cost = [costs[cfg.case_id][c] for c in extra] if costs is not None else []
+        rows.append([cfg.case_id, cfg.case_id, cfg.case.kind, *(cfg.value(k) for k in keys),
+                     *cost])
+    return ["case_id", "directory", "kind", *keys, *extra], rows
 
 
 def _manifest_text(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
@@ -233,7 +248,7 @@ def write_sweep(sweep: Sweep, directory: str | os.PathLike, *,
             if progress is not None:
                 progress(done, len(cases))
     scripts = write_job_scripts(sweep.base, out, n_cases=len(cases), command=command)
-    header, rows = manifest_rows(sweep)
+    header, rows = manifest_rows(sweep, {k: v.cost for k, v in decks.items()})
     header.append(MANIFEST_DIGEST)
     for row in rows:
         row.append(decks[row[0]].checksum)
