@@ -17,7 +17,8 @@ def tiny_structure(*, payload: bool = False, riser_length_m: float = 0.0) -> Str
 
     Band: 4 quads between the skirt (z = 1.0) and the band top (z = 1.2) at radius 0.5;
     disk: 4 quads from a vent ring (r = 0.1) to the disk edge (r = 0.5) at z = 1.3, one of
-    them a degenerate quad (a triangle); tapes: disk edge -> band top; lines: skirt ->
+    them a degenerate quad (a triangle); tapes: disk edge -> band top; ring tapes around the
+    vent, disk edge, band top and skirt (4 elements each); lines: skirt ->
     confluence in 2 elements each; payload: a closed 0.2 m cube below the origin (riser
     attachment at the centre of its top face). Reference coordinates are the folded ones
     shifted by +0.01 m in x for canopy nodes, so tests can tell them apart.
@@ -53,11 +54,15 @@ def tiny_structure(*, payload: bool = False, riser_length_m: float = 0.0) -> Str
     parts = [MeshPart(name="disk", cell_type="quad", cells=disk),
              MeshPart(name="band", cell_type="quad", cells=band),
              MeshPart(name="tapes", cell_type="line", cells=tapes),
-             MeshPart(name="lines", cell_type="line", cells=lines)]
+             MeshPart(name="lines", cell_type="line", cells=lines),
+             MeshPart(name="ring_tapes", cell_type="line",
+                      cells=[[r[k], r[(k + 1) % 4]] for r in (vent, disk_edge, band_top, skirt)
+                             for k in range(4)])]
     sets = {"confluence": [confluence], "skirt_attachments": skirt, "canopy": canopy,
             "disk": sorted(set(vent + disk_edge)), "band": sorted(set(skirt + band_top)),
             "vent_edge": vent, "disk_edge": disk_edge, "band_top": band_top, "skirt": skirt,
             "tapes": sorted(set(disk_edge + band_top)),
+            "ring_tapes": sorted(set(vent + disk_edge + band_top + skirt)),
             "lines": sorted({n for ln in lines for n in ln})}
     if payload:
         z_top = -riser_length_m

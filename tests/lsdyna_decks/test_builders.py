@@ -115,7 +115,7 @@ def test_finite_mass_payload_gravity_and_moving_mesh(fm):
     ivg = one(deck, L.InitialVelocityGeneration)
     assert ivg.styp == 1 and np.allclose([ivg.vx, ivg.vy, ivg.vz], v)
     structure = next(k for k in deck.find(L.SetPartList) if k.sid == ivg.id)
-    assert sorted(structure.parts) == [1, 2, 3, 4, 5]           # no air
+    assert sorted(structure.parts) == [1, 2, 3, 4, 5, 8]        # no air; 8 = ring tapes
     body = one(deck, L.LoadBodyZ)
     g = next(c for c in deck.find(L.DefineCurve) if c.lcid == body.lcid)
     assert np.all(g.o1 == cfg.flow.gravity_m_s2) and g.a1[-1] > cfg.run.end_time_s
@@ -225,11 +225,17 @@ def test_seatbelt_lines():
     deck = build_deck(cfg, tiny_structure(payload=True), tiny_air_box())
     ln = cfg.lines
     belts = deck.find(L.MatSeatbelt)
-    assert len(belts) == 2 and not deck.find(L.MatCableDiscreteBeam)
-    assert belts[0].mpul == pytest.approx(ln.density_kg_m3 * ln.cross_section_area_m2)
-    curve = next(c for c in deck.find(L.DefineCurve) if c.lcid == belts[0].llcid)
-    slope = np.diff(curve.o1) / np.diff(curve.a1)
-    assert slope[0] == pytest.approx(ln.youngs_modulus_pa * ln.cross_section_area_m2)
+    assert len(belts) == 3 and not deck.find(L.MatCableDiscreteBeam)   # lines, 2 tapes
+    by_mid = {b.mid: b for b in belts}
+    t = cfg.tapes
+    for mid, mpl, ea in ((4, ln.density_kg_m3 * ln.cross_section_area_m2,
+                          ln.youngs_modulus_pa * ln.cross_section_area_m2),
+                         (3, t.radial_mass_per_length_kg_m, t.radial_stiffness_n),
+                         (8, t.ring_mass_per_length_kg_m, t.ring_stiffness_n)):
+        assert by_mid[mid].mpul == pytest.approx(mpl, rel=1e-12)
+        curve = next(c for c in deck.find(L.DefineCurve) if c.lcid == by_mid[mid].llcid)
+        slope = np.diff(curve.o1) / np.diff(curve.a1)
+        assert slope[0] == pytest.approx(ea, rel=1e-12)
     assert deck.find(L.ElementSeatbelt) and not deck.find(L.ElementBeam)
     one(deck, L.DatabaseSbtout)
     assert not deck.find(L.DatabaseElout)

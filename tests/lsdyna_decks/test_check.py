@@ -35,7 +35,7 @@ def errors(deck: L.Deck) -> tuple[str, ...]:
 def test_built_decks_pass(deck):
     report = L.check_deck(deck, deck.render())
     assert report.ok, report.errors
-    assert report.counts["part"] == 5 and report.counts["ammg"] == 1
+    assert report.counts["part"] == 6 and report.counts["ammg"] == 1
     fm = build_deck(tiny_case("finite_mass"), tiny_structure(payload=True), tiny_air_box())
     assert L.check_deck(fm, fm.render()).ok
 
@@ -75,7 +75,7 @@ def test_element_section_type_and_reference_geometry(deck):
                   nid=deck.find(L.AirbagReferenceGeometry)[0].nid[1:],
                   xyz=deck.find(L.AirbagReferenceGeometry)[0].xyz[1:])
     e = errors(deck)
-    assert any("*ELEMENT_SHELL elements of part 1 need a *SECTION_SHELL but SECID 6 is a "
+    assert any("*ELEMENT_SHELL_BETA elements of part 1 need a *SECTION_SHELL but SECID 6 is a "
                "*SECTION_SOLID" in s for s in e)
     assert any("*AIRBAG_REFERENCE_GEOMETRY misses canopy (MAT_FABRIC) node(s) 1" in s
                for s in e)

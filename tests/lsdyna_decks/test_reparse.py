@@ -39,7 +39,7 @@ PYDYNA_CHECKED = (
     L.BoundaryNonReflecting, L.LoadBodyZ, L.LoadBodyParts, L.InitialVelocityGeneration,
     L.ConstrainedExtraNodesSet, L.DatabaseBinaryD3plot, L.DatabaseGlstat, L.DatabaseMatsum,
     L.DatabaseNodout, L.DatabaseSpcforc, L.DatabaseRbdout, L.DatabaseSecforc,
-    L.DatabaseElout, L.DatabaseSbtout,
+    L.DatabaseElout, L.DatabaseSbtout, L.DampingPartStiffness,
 )
 #: Where PyDyna's attribute names differ (it calls PRCA "prab", a heading "title").
 PYDYNA_NAMES = {("*MAT_FABRIC", "prca"): "prab", ("*PART_INERTIA", "heading"): "title"}
@@ -179,5 +179,12 @@ def test_mesh_files_reparse_with_dynars_and_lsdyna_mesh_reader(meshes, tmp_path,
                        structure.reference_points_m[structure.node_set("canopy")],
                        rtol=0, atol=_written_decimals_tol(ref.xyz) * scale)
     ms = lsdyna_mesh_reader.Deck(str(tmp_path / STRUCTURE_FILE))
-    assert sum(s.eid.size for s in ms.element_shell_sections) == sum(k.eid.size
-                                                                     for k in shells)
+    # lsdyna-mesh-reader knows no *ELEMENT_SHELL_BETA: it reads each of its two-line rows
+    # as two shells (the THIC/BETA line as eid 0), so its odd rows are ours
+    betas = [k for k in deck.files[STRUCTURE_FILE] if isinstance(k, L.ElementShellBeta)]
+    assert betas and not any(isinstance(k, L.ElementShell) and k.pid in (1, 2)
+                             for k in shells)
+    got_eids = np.concatenate([s.eid for s in ms.element_shell_sections])
+    want = np.concatenate([np.column_stack([k.eid, np.zeros_like(k.eid)]).ravel()
+                           for k in betas] + [k.eid for k in shells])
+    assert np.array_equal(got_eids, want)

@@ -29,7 +29,7 @@ def test_mesh_part_splits_degenerate_quads():
 
 def test_structure_lookups_name_what_exists(small_structure):
     with pytest.raises(ParameterError, match=r"no part 'canopy'. Parts: disk, band, tapes, "
-                                             r"lines, payload"):
+                                             r"lines, ring_tapes, payload"):
         small_structure.part("canopy")
     with pytest.raises(ParameterError, match=r"no node set 'apex'. Node sets: confluence"):
         small_structure.node_set("apex")

@@ -32,6 +32,7 @@ from ._sections import (
     PayloadSection,
     RunSection,
     SolverSection,
+    TapesSection,
 )
 
 __all__ = [
@@ -53,6 +54,7 @@ __all__ = [
     "RunSection",
     "SolverSection",
     "Sweep",
+    "TapesSection",
     "keys_reference",
     "load_case",
     "load_sweep",

@@ -28,6 +28,7 @@ from ._sections import (
     PayloadSection,
     RunSection,
     SolverSection,
+    TapesSection,
 )
 
 __all__ = ["SECTIONS", "CaseConfig", "Sweep", "load_case", "load_sweep", "parse_overrides"]
@@ -35,7 +36,8 @@ __all__ = ["SECTIONS", "CaseConfig", "Sweep", "load_case", "load_sweep", "parse_
 #: TOML table name -> section class (the registry the loader and error messages read).
 SECTIONS: dict[str, type] = {
     cls.table: cls
-    for cls in (CaseSection, CanopySection, LinesSection, FabricSection, PayloadSection,
+    for cls in (CaseSection, CanopySection, LinesSection, TapesSection, FabricSection,
+                PayloadSection,
                 FlowSection, MeshSection, AirBoxSection, RunSection, SolverSection,
                 HpcSection, InflationSection, DescentSection)
 }
@@ -60,6 +62,8 @@ class CaseConfig:
         ``[canopy]``: DGB canopy dimensions (D0 and proportions, or explicit).
     lines : LinesSection, default: LinesSection()
         ``[lines]``: suspension lines and radial tapes (count, length, cord).
+    tapes : TapesSection, default: TapesSection()
+        ``[tapes]``: radial and circumferential reinforcement tapes (width, mass, EA).
     fabric : FabricSection, default: FabricSection()
         ``[fabric]``: orthotropic canopy membrane material.
     payload : PayloadSection, default: PayloadSection()
@@ -90,6 +94,7 @@ class CaseConfig:
     case: CaseSection = dataclasses.field(default_factory=CaseSection)
     canopy: CanopySection = dataclasses.field(default_factory=CanopySection)
     lines: LinesSection = dataclasses.field(default_factory=LinesSection)
+    tapes: TapesSection = dataclasses.field(default_factory=TapesSection)
     fabric: FabricSection = dataclasses.field(default_factory=FabricSection)
     payload: PayloadSection = dataclasses.field(default_factory=PayloadSection)
     flow: FlowSection = dataclasses.field(default_factory=FlowSection)

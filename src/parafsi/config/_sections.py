@@ -38,6 +38,7 @@ __all__ = [
     "PayloadSection",
     "RunSection",
     "SolverSection",
+    "TapesSection",
 ]
 
 #: Deck unit systems parafsi can write (mass-length-time).
@@ -173,10 +174,79 @@ class FabricSection(Section):
     compression_elimination: bool = param(True, rule="bool",
                                           doc="CSE = 1: fabric carries no compression "
                                               "(lsdyna_decks.md 2.3).")
+    permeability_cfm_ft2: float = param(
+        100.0, unit="cfm/ft2", rule="nonnegative",
+        doc="Air permeability as the cloth spec quotes it: ft3/min of air per ft2 of cloth at "
+            "permeability_test_pressure_pa (MIL-C-7020 Type I: 80-120, the middle 100; "
+            "docs/meshing.md); 0 = impermeable (no porous leakage curve).")
+    permeability_test_pressure_pa: float = param(
+        124.54, unit="Pa", rule="positive",
+        doc="Pressure difference of the permeability test: 0.5 inch of water = 124.54 Pa "
+            "(FED-STD-191 method 5450 / ASTM D737 style test).")
 
     def validate(self) -> None:
         _int_choice(self, "shell_formulation", (5, 9))
         _int_choice(self, "formulation", (0, 1, 2, 3, 12, 13))
+
+
+#: 1 inch [m] and 1 lbf [N] (exact definitions), for the tape defaults below.
+_INCH_M = 0.0254
+_LBF_N = 4.4482216152605
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class TapesSection(Section):
+    """Reinforcement tapes sewn on the canopy, as cable (or seatbelt) elements on the cloth's
+    own nodes: radial tapes along every gore seam from the skirt to the vent (across the gap
+    they are the free span that carries the disk), and circumferential tapes on the vent
+    edge, the disk edge, the band top and the skirt.
+
+    Defaults: a 1 inch, 525 lbf nylon reinforcing tape (MIL-T-5038 class, plain weave; the
+    spec's types and strengths: MIL-PRF-5038J), mass about 0.33 oz/yd = 10 g/m and a
+    secant stiffness of the breaking load over about 25 % elongation; the mass and stiffness
+    are typical values [verify against the tape's data sheet], see docs/meshing.md.
+    """
+
+    table: ClassVar[str] = "tapes"
+    radial_width_m: float = param(_INCH_M, unit="m", rule="positive",
+                                  doc="Width of the radial (seam) tapes: 1 inch, a typical "
+                                      "DGB seam tape (MIL-T-5038 class).")
+    radial_mass_per_length_kg_m: float = param(
+        0.010, unit="kg/m", rule="positive",
+        doc="Mass per length of a radial tape (about 0.33 oz/yd for a 1 inch 525 lbf nylon "
+            "tape; verify with the data sheet).")
+    radial_stiffness_n: float = param(
+        525 * _LBF_N / 0.25, unit="N", rule="positive",
+        doc="Axial stiffness EA of a radial tape: breaking load 525 lbf over 25 % "
+            "elongation (secant, like the lines' EA).")
+    ring_width_m: float = param(_INCH_M, unit="m", rule="positive",
+                                doc="Width of the circumferential tapes (vent band, disk "
+                                    "edge, band top, skirt band).")
+    ring_mass_per_length_kg_m: float = param(
+        0.010, unit="kg/m", rule="positive",
+        doc="Mass per length of a circumferential tape (same tape as the radials).")
+    ring_stiffness_n: float = param(
+        525 * _LBF_N / 0.25, unit="N", rule="positive",
+        doc="Axial stiffness EA of a circumferential tape.")
+    thickness_m: float = param(1.0e-3, unit="m", rule="positive",
+                               doc="Tape thickness (about 1 mm for a 1 inch 525 lbf tape); "
+                                   "width x thickness is the cable section CA, which sets "
+                                   "the deck's density and modulus (mass and EA are kept).")
+    damping: float = param(0.1, low=0.0, high=1.0,
+                           doc="*DAMPING_PART_STIFFNESS COEF of the tape and line parts: "
+                               "Rayleigh stiffness damping as a fraction of critical at the "
+                               "highest frequency (0.1, the manual's suggested range "
+                               "0.01-0.25; docs/lsdyna_decks.md).")
+
+    def cable_density_kg_m3(self, family: str) -> float:
+        """Density [kg/m3] that gives ``family``'s ("radial", "ring") mass per length on the
+        cable section width x thickness."""
+        return (getattr(self, f"{family}_mass_per_length_kg_m")
+                / self.cross_section_area_m2(family))
+
+    def cross_section_area_m2(self, family: str) -> float:
+        """Cable section CA = width x thickness of ``family``'s tape [m2]."""
+        return getattr(self, f"{family}_width_m") * self.thickness_m
 
 
 def _int_choice(section: Section, name: str, choices: tuple[int, ...]) -> None:
@@ -475,9 +545,14 @@ class DescentSection(Section):
                                         doc="Overrides the AeroTable's n in t_fill = n D0 / V "
                                             "(e.g. from a measured opening time).")
     # --- canopy
-    canopy_mass_kg: float = param(1.5, unit="kg", rule="positive",
-                                  doc="Canopy + lines mass (dynamics.md 7.1 reference case; "
-                                      "the seed gives none).")
+    canopy_mass_kg: float | None = param(None, unit="kg", rule="optional_positive",
+                                         doc="Canopy mass (cloth and tapes); default: the "
+                                             "built mesh's (fabric areal density x area + "
+                                             "tapes); an override > 10 % off warns.")
+    line_mass_kg: float | None = param(None, unit="kg", rule="optional_positive",
+                                       doc="Suspension-line mass; default: the built "
+                                           "mesh's (length x section x density); an "
+                                           "override > 10 % off warns.")
     inflated_radius_d0: float = param(0.326, unit="D0", rule="positive",
                                       doc="R0 / D0, projected radius (Knacke Dp/D0 = 0.65; "
                                           "the seed's Eq. (20) term 0.163 D0 = R0 / 2).")

@@ -242,12 +242,18 @@ class DescentSystem:
     @classmethod
     def from_case(cls, case) -> DescentSystem:
         """Build from a :class:`parafsi.config.CaseConfig` (its canopy, lines, payload and
-        descent sections)."""
+        descent sections). The canopy + lines mass is the built mesh's
+        (:func:`parafsi.meshing.mass.descent_masses`) unless ``[descent] canopy_mass_kg`` /
+        ``line_mass_kg`` override it; the centre of mass and inertia follow the inflated
+        spherical cap of that mass (the flying shape, not the constructed one)."""
+        from ..meshing.mass import descent_masses
+
         d, geo, pay = case.descent, case.geometry, case.payload
         d0 = geo.nominal_diameter_m
         canopy = CanopyParams(
             nominal_diameter_m=d0, reference_area_m2=geo.nominal_area_m2,
-            mass_kg=d.canopy_mass_kg, inflated_radius_m=d.inflated_radius_d0 * d0,
+            mass_kg=float(descent_masses(case)["mass_kg"]),
+            inflated_radius_m=d.inflated_radius_d0 * d0,
             inflated_height_m=d.inflated_height_d0 * d0, line_length_m=case.lines.length_m,
             apparent_mass_axial_coefficient=d.apparent_mass_axial_coefficient,
             apparent_mass_lateral_coefficient=d.apparent_mass_lateral_coefficient,

@@ -295,7 +295,7 @@ def analytic_predictor_from_case(case: Any, table: Any) -> AnalyticPredictor:
     """An :class:`AnalyticPredictor` for a case and an AeroTable.
 
     Descent rate: terminal speed sqrt(2 m g / (rho C_T(0) S0)) with m the canopy + payload
-    mass (``[payload]``, ``[descent] canopy_mass_kg``), rho from the ground pressure and
+    mass (``[payload]``, canopy + lines: mesh or ``[descent]``), rho from the ground pressure and
     temperature of ``[descent]`` (ideal gas) and C_T at zero angle of attack from the table
     (iterated on q when the table has a dynamic-pressure axis). Deployment: the case's
     delay, or the free-fall time of the static line length from rest. Uncertainties: the
@@ -309,8 +309,10 @@ def analytic_predictor_from_case(case: Any, table: Any) -> AnalyticPredictor:
     case : parafsi.config.CaseConfig
     table : parafsi.surrogate.AeroTable
     """
+    from ..meshing.mass import descent_masses
+
     d = case.descent
-    mass = case.payload.mass_kg + d.canopy_mass_kg
+    mass = case.payload.mass_kg + float(descent_masses(case)["mass_kg"])
     rho = d.ground_pressure_pa / (GAS_CONSTANT_AIR_J_KG_K * d.ground_temperature_k)
     area = table.reference_area_m2
     g = STANDARD_GRAVITY_M_S2

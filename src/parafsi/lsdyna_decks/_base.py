@@ -160,8 +160,10 @@ def _render_rows(item: Rows, record: Any, keyword: str, long_format: bool,
     n = _row_count(item, record)
     if n == 0:
         return []
-    if long_format and item.long_break is not None:
-        groups = [Rows(item.fields[:item.long_break]), Rows(item.fields[item.long_break:])]
+    brk = item.line_break if item.line_break is not None else (
+        item.long_break if long_format else None)
+    if brk is not None:
+        groups = [Rows(item.fields[:brk]), Rows(item.fields[brk:])]
     else:
         groups = [item]
     bodies, heads = [], []

@@ -35,10 +35,12 @@ from numpy.typing import NDArray
 
 from .._exceptions import ParameterError
 from ..constants import GAMMA_AIR
+from ..meshing.material_axes import warp_angles_deg
 from ..meshing.model import PART_IDS, AirBoxMesh, StructureMesh
 from . import keywords as K
 from . import tables as T
 from .deck import Deck
+from .porosity import porous_leakage_curve
 from .units import UnitSystem, unit_system
 
 __all__ = ["BUILDERS", "IDS", "build_deck", "build_finite_mass_deck",
@@ -60,6 +62,7 @@ IDS: Mapping[str, int] = MappingProxyType({
     "segment_set_nonreflecting": 1,
     "beam_set_line_ends": 1,
     "curve_unit": 1, "curve_gravity": 2, "curve_line_force": 3, "curve_riser_force": 4,
+    "curve_radial_tape_force": 5, "curve_ring_tape_force": 6, "curve_porous_leakage": 7,
     "dbfsi_canopy": 1, "dbfsi_disk": 2, "dbfsi_band": 3,
     "cross_section_lines": 1,
 })
@@ -282,11 +285,53 @@ class _Builder:
         self._line_material(PART_IDS["lines"], ln.cross_section_area_m2,
                             f"suspension lines ({ln.model})")
         if self.s.has_part("tapes"):
-            self._line_material(PART_IDS["tapes"], ln.cross_section_area_m2,
-                                f"radial tapes across the gap ({ln.model})")
+            self._tape_material(PART_IDS["tapes"], "radial",
+                                f"radial seam tapes from skirt to vent ({ln.model})")
+        if self.s.has_part("ring_tapes"):
+            self._tape_material(PART_IDS["ring_tapes"], "ring",
+                                "ring tapes: vent band + disk edge + band top + skirt "
+                                f"({ln.model})")
         if self.riser is not None:
             area = ln.riser_cross_section_area_m2 or ln.count * ln.cross_section_area_m2
             self._line_material(IDS["part_riser"], area, f"riser ({ln.model})")
+        self.line_damping()
+
+    def _tape_material(self, pid: int, family: str, title: str) -> None:
+        """Tapes: cables of section CA = width x thickness whose density and modulus give the
+        case's mass per length and EA exactly (or seatbelts with MPUL and an EA curve)."""
+        t = self.cfg.tapes
+        area = t.cross_section_area_m2(family)
+        ea = getattr(t, f"{family}_stiffness_n")
+        mpl = getattr(t, f"{family}_mass_per_length_kg_m")
+        if self.cfg.lines.model == "cable":
+            self.deck.add(
+                K.Part(heading=title, pid=pid, secid=pid, mid=pid),
+                K.SectionBeam(secid=pid, elform=6, ca=self.u(area, "area"), offset=0.0),
+                K.MatCableDiscreteBeam(mid=pid, ro=self.u(mpl / area, "density"),
+                                       e=self.u(ea / area, "pressure")))
+            return
+        curve = IDS[f"curve_{family}_tape_force"]
+        self.deck.add(
+            K.Part(heading=title, pid=pid, secid=pid, mid=pid),
+            K.SectionSeatbelt(secid=pid, area=self.u(area, "area")),
+            K.MatSeatbelt(mid=pid, mpul=self.u(mpl, "mass_per_length"), llcid=curve,
+                          ulcid=curve),
+            T.DefineCurve(lcid=curve, title=f"{family} tapes: force vs engineering strain",
+                          a1=np.array([0.0, SEATBELT_CURVE_STRAIN]),
+                          o1=np.array([0.0, self.u(ea, "force") * SEATBELT_CURVE_STRAIN])))
+
+    def line_damping(self) -> None:
+        """*DAMPING_PART_STIFFNESS on every line and tape part (stiffness-weighted Rayleigh
+        damping against the undamped cable oscillation and snap loads)."""
+        coef = self.cfg.tapes.damping
+        if not coef:
+            return
+        pids = [PART_IDS[n] for n in ("lines", "tapes", "ring_tapes") if self.s.has_part(n)]
+        if self.riser is not None:
+            pids.append(IDS["part_riser"])
+        for pid in pids:
+            self.deck.add(K.DampingPartStiffness(pid=pid, coef=coef))
+        self.info["line_damping"] = {"parts": pids, "coef": coef}
 
     def payload(self) -> None:
         p, pid = self.cfg.payload, PART_IDS["payload"]
@@ -340,11 +385,19 @@ class _Builder:
     def coupling(self) -> None:
         sv = self.cfg.solver
         nquad = coupling_nquad(self.cfg, self.s, self.box)
+        porous = porous_leakage_curve(self.cfg, self.us, IDS["curve_porous_leakage"])
+        if porous is not None:
+            self.deck.add(porous)
+            self.info["porous_leakage"] = {
+                "permeability_cfm_ft2": self.cfg.fabric.permeability_cfm_ft2,
+                "test_pressure_pa": self.cfg.fabric.permeability_test_pressure_pa,
+                "curve": IDS["curve_porous_leakage"]}
         self.deck.add(K.ConstrainedLagrangeInSolid(
             lstrsid=IDS["part_set_canopy"], alesid=PART_IDS["air"], lstrstyp=0, alestyp=1,
             nquad=nquad, ctype=sv.coupling_type, direc=sv.coupling_direction, mcoup=0,
             start=0.0, pfac=sv.coupling_pfac, frcmin=sv.coupling_frcmin,
-            ileak=sv.coupling_ileak, pleak=sv.coupling_pleak, ipenchk=1))
+            ileak=sv.coupling_ileak, pleak=sv.coupling_pleak, ipenchk=1,
+            lcidpor=None if porous is None else IDS["curve_porous_leakage"]))
         self.info["coupling_nquad"] = nquad
         if sv.self_contact:
             self.deck.add(K.ContactAutomaticSingleSurface(
@@ -371,6 +424,12 @@ class _Builder:
                 continue
             self.element_ids[name] = eids
             conn = num.struct_nodes(part.cells)
+            if name in _canopy_parts(s):
+                # warp along each gore's centreline: BETA from edge N1 -> N2 (AOPT = 0)
+                beta = warp_angles_deg(s, name, self.cfg.geometry.n_gores)
+                self.deck.add(T.ElementShellBeta(eid=eids, pid=PART_IDS[name], nodes=conn,
+                                                 beta=beta), file=STRUCTURE_FILE)
+                continue
             kw = T.ElementShell if part.cell_type == "quad" else line_kw
             self.deck.add(kw(eid=eids, pid=PART_IDS[name], nodes=conn), file=STRUCTURE_FILE)
         riser_eid = next_eid

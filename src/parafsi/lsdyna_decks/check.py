@@ -49,6 +49,7 @@ from .tables import (
     ElementBeam,
     ElementSeatbelt,
     ElementShell,
+    ElementShellBeta,
     ElementSolid,
     Include,
 )
@@ -58,7 +59,8 @@ __all__ = ["MAX_LINE", "CheckReport", "check_deck"]
 #: Longest data line in standard and long format [columns].
 MAX_LINE = {False: 80, True: 160}
 #: Element keyword -> the section keyword its parts must use.
-_ELEMENT_SECTION = {ElementShell: SectionShell, ElementBeam: SectionBeam,
+_ELEMENT_SECTION = {ElementShell: SectionShell, ElementShellBeta: SectionShell,
+                    ElementBeam: SectionBeam,
                     ElementSolid: SectionSolid, ElementSeatbelt: SectionSeatbelt}
 #: ELFORM of a multi-material ALE solid (one-point multi-material element).
 _MMALE_ELFORM = 11
@@ -287,7 +289,8 @@ def _check_elements(keywords, parts, sections) -> list[str]:
 def _part_nodes(keywords, pids: set[int]) -> NDArray[np.int64]:
     chunks = []
     for kw in keywords:
-        if isinstance(kw, (ElementShell, ElementBeam, ElementSolid, ElementSeatbelt)):
+        if isinstance(kw, (ElementShell, ElementShellBeta, ElementBeam, ElementSolid,
+                           ElementSeatbelt)):
             pid = np.broadcast_to(np.asarray(kw.pid), kw.eid.shape)
             sel = np.isin(pid, list(pids))
             if sel.any():

@@ -251,12 +251,16 @@ class Rows:
     long_break : int, optional
         Number of fields on the first line of a row in long format, the rest going on a
         second line; default: None (one line per row in both formats).
+    line_break : int, optional
+        Number of fields on the first line of a row in both formats, the rest going on a
+        second line (two-card rows such as *ELEMENT_SHELL_BETA); default: None.
     """
 
     fields: tuple[Field, ...]
     when: When | None = None
     header: bool = True
     long_break: int | None = None
+    line_break: int | None = None
 
     def active(self, record: Any) -> bool:
         return self.when is None or self.when(record)

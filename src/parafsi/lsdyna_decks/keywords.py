@@ -38,6 +38,7 @@ __all__ = [
     "ControlShell",
     "ControlTermination",
     "ControlTimestep",
+    "DampingPartStiffness",
     "DatabaseBinaryD3plot",
     "DatabaseCrossSectionSet",
     "DatabaseElout",
@@ -1028,6 +1029,18 @@ class LoadBodyZ(Keyword):
     yc: float | None = None
     zc: float | None = None
     cid: int | None = None
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class DampingPartStiffness(Keyword):
+    """*DAMPING_PART_STIFFNESS: PID COEF; COEF > 0 is the unitless stiffness-weighted
+    (Rayleigh) damping of an explicit run, 0.01-0.25 recommended (PyDyna
+    ``damping/damping_part_stiffness.py``)."""
+
+    keyword: ClassVar[str] = "*DAMPING_PART_STIFFNESS"
+    cards: ClassVar = (Card((_i("pid", ref="part"), _f("coef"))),)
+    pid: int
+    coef: float
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)

@@ -36,6 +36,7 @@ __all__ = [
     "ElementBeam",
     "ElementSeatbelt",
     "ElementShell",
+    "ElementShellBeta",
     "ElementSolid",
     "Include",
     "Node",
@@ -133,6 +134,36 @@ class ElementShell(Keyword):
 
     def __post_init__(self) -> None:
         _element_init(self, "ElementShell", 4)
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class ElementShellBeta(Keyword):
+    """*ELEMENT_SHELL_BETA: ``EID PID N1..N8`` (8 x I8), then ``THIC1..THIC4 BETA``
+    (5 x E16): BETA [deg] turns the material a-axis about the shell normal from the edge
+    N1 -> N2 (MAT_FABRIC AOPT = 0); blank thicknesses take the section's (PyDyna's
+    ``element/element_shell_beta.py`` has the same two cards)."""
+
+    keyword: ClassVar[str] = "*ELEMENT_SHELL_BETA"
+    cards: ClassVar = (Rows((Field("eid", int, 8, defines="element"),
+                             Field("pid", int, 8, ref="part"),
+                             Field("nodes", int, 8, label="n", count=4, ref="node"),
+                             Field("n5_n8", int, 8, label="n", count=4),
+                             Field("thic", float, 16, count=4),
+                             Field("beta", float, 16)), line_break=4),)
+    eid: NDArray[np.int64]
+    pid: NDArray[np.int64] | int
+    nodes: NDArray[np.int64]
+    beta: NDArray[np.float64]
+    n5_n8: None = None
+    thic: None = None
+
+    def __post_init__(self) -> None:
+        _element_init(self, "ElementShellBeta", 4)
+        beta = np.asarray(self.beta, dtype=np.float64)
+        if beta.shape != (len(self.eid),) or not np.all(np.isfinite(beta)):
+            raise ParameterError(f"ElementShellBeta: 'beta' must be {len(self.eid)} finite "
+                                 f"angles [deg]. Got shape {beta.shape}.")
+        object.__setattr__(self, "beta", beta)
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)

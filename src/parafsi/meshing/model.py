@@ -59,7 +59,7 @@ CELL_TYPES: Mapping[str, int] = MappingProxyType(
 #: Part name -> part id carried as the ``part_id`` cell data of every written mesh file
 #: (the deck writer may use the same numbers as LS-DYNA PIDs).
 PART_IDS: Mapping[str, int] = MappingProxyType(
-    {"disk": 1, "band": 2, "tapes": 3, "lines": 4, "payload": 5, "air": 6})
+    {"disk": 1, "band": 2, "tapes": 3, "lines": 4, "payload": 5, "air": 6, "ring_tapes": 8})
 
 #: Air-box face name -> (axis 0/1/2 for x/y/z, 0 = low side, 1 = high side). ``inflow`` is the
 #: -Z face (the relative wind blows toward +Z), ``outflow`` the +Z face; ``sides`` (not listed
@@ -91,7 +91,8 @@ class MeshPart:
     Parameters
     ----------
     name : str
-        ``"disk"``, ``"band"``, ``"tapes"``, ``"lines"`` or ``"payload"``.
+        ``"disk"``, ``"band"``, ``"tapes"``, ``"lines"``, ``"ring_tapes"`` or
+        ``"payload"``.
     cell_type : str
         One of :data:`CELL_TYPES` (``"quad"``, ``"triangle"``, ``"line"``,
         ``"hexahedron"``). Quad parts may hold triangles as degenerate quads
@@ -215,20 +216,26 @@ class StructureMesh:
         set ``"canopy"`` (LS-DYNA *AIRBAG_REFERENCE_GEOMETRY); every element edge of the
         canopy, the tapes and the lines has the same length in both shapes.
     parts : tuple of MeshPart
-        ``"disk"`` and ``"band"`` (quad, triangles as degenerate quads), ``"tapes"`` and
-        ``"lines"`` (line), ``"payload"`` (quad; finite-mass cases only), in that order.
+        ``"disk"`` and ``"band"`` (quad, triangles as degenerate quads), ``"tapes"`` (the
+        radial seam tapes, skirt to vent), ``"lines"`` and ``"ring_tapes"`` (vent band,
+        disk-edge band, band top and skirt band; all line), ``"payload"`` (quad;
+        finite-mass cases only), in that order.
     node_sets : mapping of str to int array
         Node indices by name: ``"confluence"`` (1 node, the origin), ``"skirt_attachments"``
         (n_lines nodes, line order), ``"canopy"``, ``"disk"``, ``"band"``,
         ``"vent_edge"``, ``"disk_edge"``, ``"band_top"``, ``"skirt"``, ``"tapes"``,
-        ``"lines"``, and for a payload ``"payload"`` and ``"payload_top_centre"`` (1 node,
-        centre of the payload's top face, the riser attachment).
+        ``"ring_tapes"``, ``"lines"``, and for a payload ``"payload"`` and
+        ``"payload_top_centre"`` (1 node, centre of the payload's top face, the riser
+        attachment).
     line_paths : array_like of int, shape (n_lines, elements_per_line + 1)
         Node indices along each suspension line from its skirt attachment point to the
         confluence node.
     tape_paths : array_like of int, shape (n_gores, tape_elements + 1)
-        Node indices along each radial tape from the disk-edge seam node to the band-top
-        seam node.
+        Node indices along each radial tape's free span across the gap, from the disk-edge
+        seam node to the band-top seam node.
+    radial_tape_paths : array_like of int, shape (n_gores, k)
+        Node indices along each gore seam's whole radial tape, skirt to vent (band seam
+        nodes, the gap span, the disk seam nodes); part ``"tapes"`` joins consecutive ones.
     fold : FoldInfo
         Parameters of the folded shape.
     """
@@ -240,6 +247,8 @@ class StructureMesh:
     line_paths: NDArray[np.int64]
     tape_paths: NDArray[np.int64]
     fold: FoldInfo
+    radial_tape_paths: NDArray[np.int64] = field(
+        default_factory=lambda: np.empty((0, 2), np.int64))
 
     def __post_init__(self) -> None:
         pts = _frozen_array(self.points_m, np.float64, name="StructureMesh points_m",
@@ -266,6 +275,8 @@ class StructureMesh:
             self.line_paths, np.int64, name="StructureMesh line_paths", ndim=2))
         object.__setattr__(self, "tape_paths", _frozen_array(
             self.tape_paths, np.int64, name="StructureMesh tape_paths", ndim=2))
+        object.__setattr__(self, "radial_tape_paths", _frozen_array(
+            self.radial_tape_paths, np.int64, name="StructureMesh radial_tape_paths", ndim=2))
 
     @property
     def n_nodes(self) -> int:

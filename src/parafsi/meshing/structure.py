@@ -41,6 +41,9 @@ __all__ = [
     "build_structure_mesh",
     "find_minimum_folded_radius",
     "find_minimum_radius",
+    "path_segments",
+    "radial_tape_paths",
+    "ring_segments",
     "settings_from_config",
 ]
 
@@ -104,6 +107,62 @@ def _fold(geometry: DgbGeometry, layout: CanopyLayout, s: StructureSettings, r_f
     band = fold_band(band_ref, layout.band_panel, layout.band_position, fold,
                      divisions=layout.band_divisions, dz_m=z_skirt_f - z_skirt_ref)
     return disk, band, fold, apex_z, z_skirt_f
+
+
+def radial_tape_paths(layout: CanopyLayout, gap_paths: NDArray[np.int64], *,
+                      band_offset: int) -> NDArray[np.int64]:
+    """Node indices (n_gores, k) of each gore seam's radial tape, from the skirt to the vent.
+
+    A seam's path runs over the band's seam nodes (skirt row to band-top row), across the
+    gap (``gap_paths`` reversed: band-top seam to disk-edge seam) and over the disk's seam
+    nodes, ring by ring, from the disk edge to the vent ring (or to the centre node of a
+    disk without vent). Every canopy node on the path is a mesh node of the cloth, so the
+    tape shares them.
+
+    Parameters
+    ----------
+    layout : CanopyLayout
+        The reference canopy (rings, band rows, seam positions).
+    gap_paths : numpy.ndarray of int
+        Tapes across the gap, shape ``(n_gores, n + 1)``, disk-edge seam node first, in the
+        structure's numbering.
+    band_offset : int
+        Index of the first band node in the structure's numbering (disk nodes come first).
+    """
+    n = layout.n_gores
+    gores = np.arange(n)
+    mb = layout.band_divisions
+    band = [band_offset + layout.band_ring_nodes(i)[layout.seam_position(mb, gores)]
+            for i in range(layout.band_rows, -1, -1)]
+    gap = [gap_paths[:, k] for k in range(gap_paths.shape[1] - 2, 0, -1)]
+    disk = []
+    for j in range(layout.ring_radius_m.size - 1, -1, -1):
+        ring = layout.ring_nodes(j)
+        m = int(layout.ring_divisions[j])
+        disk.append(ring[layout.seam_position(m, gores)] if m else np.full(n, ring[0]))
+    return np.stack(band + gap + disk, axis=1)
+
+
+def path_segments(paths: NDArray[np.int64]) -> NDArray[np.int64]:
+    """2-node elements (n_paths * (k - 1), 2) joining consecutive nodes of each path.
+
+    Parameters
+    ----------
+    paths : numpy.ndarray of int
+        Node paths, shape ``(n_paths, k)``.
+    """
+    return np.stack([paths[:, :-1], paths[:, 1:]], -1).reshape(-1, 2)
+
+
+def ring_segments(ring: NDArray[np.int64]) -> NDArray[np.int64]:
+    """2-node elements (n, 2) closing a ring of nodes (listed in order around it).
+
+    Parameters
+    ----------
+    ring : numpy.ndarray of int
+        Node indices around a circle, shape ``(n,)``, n >= 3.
+    """
+    return np.stack([ring, np.roll(ring, -1)], axis=1)
 
 
 def _clearance_search_m(s: StructureSettings) -> float:
@@ -257,7 +316,6 @@ def build_structure(geometry: DgbGeometry, settings: StructureSettings) -> Struc
                                       nt).reshape(-1, 3))
         tape_paths[:, 1:-1] = n_nodes + np.arange(n * (nt - 1)).reshape(n, nt - 1)
         n_nodes += n * (nt - 1)
-    tape_interior = tape_paths[:, 1:-1].ravel()
 
     # --- lines: skirt attachment (one per line, on gore seams) -> confluence
     n_lines = geometry.n_lines
@@ -278,15 +336,19 @@ def build_structure(geometry: DgbGeometry, settings: StructureSettings) -> Struc
     line_interior = line_paths[:, 1:-1].ravel()
     n_nodes = confluence + 1
 
+    radial = radial_tape_paths(layout, tape_paths, band_offset=off_band)
+    vent_edge = layout.ring_nodes(0) if geometry.vent_diameter_m > 0 else np.empty(0, np.int64)
+    rings = {"vent_edge": vent_edge, "disk_edge": edge_nodes,
+             "band_top": off_band + layout.band_ring_nodes(0), "skirt": skirt_ring}
     parts = [
         MeshPart(name="disk", cell_type="quad", cells=layout.disk_cells),
         MeshPart(name="band", cell_type="quad", cells=layout.band_cells + off_band),
-        MeshPart(name="tapes", cell_type="line",
-                 cells=np.stack([tape_paths[:, :-1], tape_paths[:, 1:]], -1).reshape(-1, 2)),
+        MeshPart(name="tapes", cell_type="line", cells=path_segments(radial)),
         MeshPart(name="lines", cell_type="line",
                  cells=np.stack([line_paths[:, :-1], line_paths[:, 1:]], -1).reshape(-1, 2)),
+        MeshPart(name="ring_tapes", cell_type="line",
+                 cells=np.concatenate([ring_segments(r) for r in rings.values() if r.size])),
     ]
-    vent_edge = layout.ring_nodes(0) if geometry.vent_diameter_m > 0 else np.empty(0, np.int64)
     node_sets: dict[str, NDArray] = {
         "confluence": np.array([confluence]),
         "skirt_attachments": attach,
@@ -297,7 +359,8 @@ def build_structure(geometry: DgbGeometry, settings: StructureSettings) -> Struc
         "disk_edge": edge_nodes,
         "band_top": off_band + layout.band_ring_nodes(0),
         "skirt": skirt_ring,
-        "tapes": np.sort(np.concatenate([edge_seams, band_top_seams, tape_interior])),
+        "tapes": np.unique(radial),
+        "ring_tapes": np.unique(np.concatenate(list(rings.values()))),
         "lines": np.sort(np.concatenate([attach, line_interior, [confluence]])),
     }
 
@@ -323,7 +386,7 @@ def build_structure(geometry: DgbGeometry, settings: StructureSettings) -> Struc
     return StructureMesh(points_m=np.concatenate(fold_parts),
                          reference_points_m=np.concatenate(ref_parts), parts=tuple(parts),
                          node_sets=node_sets, line_paths=line_paths, tape_paths=tape_paths,
-                         fold=info)
+                         radial_tape_paths=radial, fold=info)
 
 
 def settings_from_config(cfg, *, payload: bool | None = None) -> StructureSettings:

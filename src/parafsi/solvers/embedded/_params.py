@@ -176,14 +176,15 @@ class InflationParameters:
     def from_case(cls, cfg: Any) -> InflationParameters:
         """Parameters of the case ``cfg`` (a :class:`parafsi.config.CaseConfig`).
 
-        The canopy mass is the cloth (disk and band, areal mass = fabric density x
-        thickness) plus the suspension lines (count x length x section x density); the
+        The canopy mass is the built parachute's (cloth, tapes and lines of the mesh, or
+        the ``[descent]`` overrides; :func:`parafsi.meshing.mass.descent_masses`); the
         initial radius is the folded bundle's (``mesh.folded_radius_m``).
         """
         g = cfg.geometry
-        fab, ln, inf = cfg.fabric, cfg.lines, cfg.inflation
-        canopy_mass = (g.cloth_area_m2 * fab.density_kg_m3 * fab.thickness_m
-                       + ln.count * ln.length_m * ln.cross_section_area_m2 * ln.density_kg_m3)
+        inf = cfg.inflation
+        from ...meshing.mass import descent_masses
+
+        canopy_mass = float(descent_masses(cfg)["mass_kg"])
         coefficients = {f.name: getattr(inf, f.name) for f in dataclasses.fields(inf)}
         return cls(
             kind=cfg.case.kind,

@@ -88,17 +88,38 @@ $#     vol      iner       cid        ca    offset     rrcon     srcon     trcon
 $#     mid        ro         e      lcid        f0    tmaxf0     tramp     iread
          4     1140.      2.e9
 *PART
-radial tapes across the gap (cable)
+radial seam tapes from skirt to vent (cable)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
          3         3         3
 *SECTION_BEAM
 $#   secid    elform      shrf   qr/irid       cst     scoor       nsm     naupd
          3         6
 $#     vol      iner       cid        ca    offset     rrcon     srcon     trcon
-                                   4.e-6        0.
+                                 2.54e-5        0.
 *MAT_CABLE_DISCRETE_BEAM
 $#     mid        ro         e      lcid        f0    tmaxf0     tramp     iread
-         3     1140.      2.e9
+         3 393.70079 3.67766e8
+*PART
+ring tapes: vent band + disk edge + band top + skirt (cable)
+$#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
+         8         8         8
+*SECTION_BEAM
+$#   secid    elform      shrf   qr/irid       cst     scoor       nsm     naupd
+         8         6
+$#     vol      iner       cid        ca    offset     rrcon     srcon     trcon
+                                 2.54e-5        0.
+*MAT_CABLE_DISCRETE_BEAM
+$#     mid        ro         e      lcid        f0    tmaxf0     tramp     iread
+         8 393.70079 3.67766e8
+*DAMPING_PART_STIFFNESS
+$#     pid      coef
+         4       0.1
+*DAMPING_PART_STIFFNESS
+$#     pid      coef
+         3       0.1
+*DAMPING_PART_STIFFNESS
+$#     pid      coef
+         8       0.1
 *PART
 air (multi-material ALE)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
@@ -122,13 +143,20 @@ air
 $#     sid       da1       da2       da3       da4    solver
          2
          6
+*DEFINE_CURVE_TITLE
+cloth leakage 100 cfm/ft2 at 124.54 Pa: velocity vs pressure difference
+$#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
+         7
+$#                a1                  o1
+                  0.                  0.
+ 2.0040020000000e+03 8.1743457202505e+00
 *CONSTRAINED_LAGRANGE_IN_SOLID
 $# lstrsid    alesid  lstrstyp   alestyp     nquad     ctype     direc     mcoup
          1         6         0         1         2         4         2         0
 $#   start       end      pfac      fric    frcmin      norm   normtyp      damp
         0.                 0.1                 0.3
 $#       k      hmin      hmax     ileak     pleak   lcidpor     nvent  blockage
-                                       2       0.1
+                                       2       0.1         7
 $#  iboxid   ipenchk   intforc   ialesof    lagmul    pfacmm      thkf
                    1
 *CONTACT_AUTOMATIC_SINGLE_SURFACE
