@@ -53,6 +53,7 @@ max_cell_size_m = 0.3
 upstream_d0 = 0.5
 downstream_d0 = 1.0
 lateral_d0 = 0.5
+fold_cell_size_m = 0.0
 [sweep.case]
 kind = ["infinite_mass", "finite_mass"]
 """
@@ -81,8 +82,10 @@ def test_mesh_writes_every_file_and_they_round_trip(small_file, tmp_path, capsys
     assert report["cases"] == ["small_im", "small_fm"]
     assert set(report["files"]) == FILES
     ids = PART_IDS
-    expected_ids = {"canopy_reference.vtu": {ids["disk"], ids["band"], ids["tapes"]},
-                    "canopy_folded.vtu": {ids["disk"], ids["band"], ids["tapes"]},
+    expected_ids = {"canopy_reference.vtu": {ids["disk"], ids["band"], ids["tapes"],
+                                             ids["ring_tapes"]},
+                    "canopy_folded.vtu": {ids["disk"], ids["band"], ids["tapes"],
+                                          ids["ring_tapes"]},
                     "lines.vtu": {ids["lines"]}, "payload.vtu": {ids["payload"]},
                     "fluid.vtu": {ids["air"]}}
     for name, ids in expected_ids.items():

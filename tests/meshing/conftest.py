@@ -19,7 +19,8 @@ def small_case(**values) -> CaseConfig:
         "mesh": {"canopy_element_size_m": 0.06, "folded_radius_m": 0.35,
                  "payload_element_size_m": 0.05, "tape_elements": 2},
         "air_box": {"core_cell_size_m": 0.08, "max_cell_size_m": 0.3, "growth_ratio": 1.2,
-                    "upstream_d0": 0.5, "downstream_d0": 1.0, "lateral_d0": 0.5},
+                    "upstream_d0": 0.5, "downstream_d0": 1.0, "lateral_d0": 0.5,
+                    "fold_cell_size_m": 0.0},
     })
     for k, v in values.items():
         cfg = cfg.with_value(k, v)

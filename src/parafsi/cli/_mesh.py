@@ -20,7 +20,7 @@ from ._progress import progress_bar
 __all__ = ["add_args", "run"]
 
 #: Sections whose values change the meshes (a sweep over anything else is meshed once).
-CANOPY_PARTS = ("disk", "band", "tapes")
+CANOPY_PARTS = ("disk", "band", "tapes", "ring_tapes")
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -134,6 +134,25 @@ def _summary(report: dict, out: Path, elapsed_s: float) -> list[str]:
         f"{lines_['length_folded_min_m']:.4f}-{lines_['length_folded_max_m']:.4f} m "
         f"(configured {lines_['length_configured_m']:g} m)",
     ]
+    rings = tapes.get("rings", {})
+    if "radial" in tapes:
+        text.append(
+            f"  tapes    {tapes['radial']['count']} radial skirt-to-vent "
+            f"({tapes['radial']['length_folded_max_m']:.4f} m folded, "
+            f"{tapes['radial']['length_reference_max_m']:.4f} m built), rings "
+            + ", ".join(f"{k} {v['elements']}" for k, v in rings.items()))
+    mass = report["mass"]
+    dm = mass["descent"]
+    text.append(
+        f"  mass     parachute {mass['mass_kg']:.4f} kg ("
+        + ", ".join(f"{k} {v:.3f}" for k, v in mass["part_mass_kg"].items())
+        + f"); descent model canopy {dm['canopy_mass_kg']:.4f} kg ({dm['canopy_source']}), "
+        f"lines {dm['line_mass_kg']:.4f} kg ({dm['line_source']})")
+    lay = report["layers_per_cell"]
+    if lay is not None:
+        dist = ", ".join(f"{k}: {v}" for k, v in lay["distribution"].items())
+        text.append(f"  layers   folded fabric layers per ALE cell: max {lay['max']} (limit "
+                    f"{lay['limit']}), cells by layers {{{dist}}}")
     if report["payload"] is not None:
         p = report["payload"]
         text.append(f"  payload  {parts['payload']['cells']} quads, top at "

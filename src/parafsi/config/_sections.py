@@ -352,6 +352,19 @@ class AirBoxSection(Section):
                                 doc="Cell-to-cell size ratio outside the core (capped at 1.3).")
     max_cell_size_m: float = param(0.3, unit="m", rule="positive",
                                    doc="Largest cell size in the graded region.")
+    fold_cell_size_m: float = param(0.0025, unit="m", rule="nonnegative",
+                                    doc="Refined air core around the folded bundle: x and y "
+                                        "cells this small near the axis, where the pleats "
+                                        "converge, so that at most 2 fabric layers share a "
+                                        "cell (docs/meshing.md); 0 = no refinement.")
+    fold_zone_half_width_m: float = param(0.03, unit="m", rule="positive",
+                                          doc="Half-width around the axis of the uniform "
+                                              "fold_cell_size_m zone; cells then grow at "
+                                              "growth_ratio back to core_cell_size_m.")
+    mesh: str = param("explicit", choices=("explicit", "structured"),
+                      doc="explicit: *NODE/*ELEMENT_SOLID in air.k; structured: S-ALE "
+                          "(*ALE_STRUCTURED_MESH with control points, LS-DYNA generates the "
+                          "grid; needs R10 or later), docs/lsdyna_decks.md.")
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)

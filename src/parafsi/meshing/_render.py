@@ -22,7 +22,8 @@ from .._io import atomic_path
 __all__ = ["render_preview"]
 
 #: Part id -> colour in the preview (Okabe-Ito colour-blind-safe palette).
-PART_COLOURS = {1: "#0072B2", 2: "#E69F00", 3: "#009E73", 4: "#555555", 5: "#CC79A7"}
+PART_COLOURS = {1: "#0072B2", 2: "#E69F00", 3: "#009E73", 4: "#555555", 5: "#CC79A7",
+                8: "#D55E00"}
 #: Seconds the child may take before it is stopped (rendering takes 1-3 s).
 RENDER_TIMEOUT_S = 180.0
 WINDOW_SIZE = (1600, 1000)
@@ -111,7 +112,7 @@ def _main(argv: Sequence[str] | None = None) -> int:
                     continue
                 piece = mesh.extract_cells(np.flatnonzero(ids == part_id))
                 plotter.add_mesh(piece, color=colour, show_edges=part_id in (1, 2, 5),
-                                 edge_color="#333333", line_width=2 if part_id in (3, 4)
+                                 edge_color="#333333", line_width=3 if part_id in (3, 4, 8)
                                  else 1, smooth_shading=False)
         plotter.add_text(title, font_size=11, position="upper_left")
         plotter.camera_position = "xz"

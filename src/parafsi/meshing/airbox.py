@@ -13,6 +13,15 @@ Extents (multiples of D0) are measured from the structure's bounding box over bo
 point, ``downstream_d0`` above its highest, ``lateral_d0`` beyond it on the four sides. The
 core covers the canopy (both shapes): ``core_radius_d0`` half-width around the axis,
 ``core_upstream_d0`` below and ``core_downstream_d0`` above the canopy.
+
+Refined fold zone (``fold_cell_size_m`` > 0): the folded canopy's pleats are vertical
+sheets that converge on the axis (:mod:`parafsi.meshing.folding`), so their spacing shrinks
+with the distance from it; a uniform zone of ``fold_cell_size_m`` cells within
+``fold_zone_half_width_m`` of the axis in x and y, with geometric transitions back to the
+core size (:func:`refine_axis`), keeps the fabric layers per ALE cell at or below
+:data:`parafsi.meshing.layers.LAYER_WARNING_LIMIT` (measured by
+:func:`parafsi.meshing.layers.layers_per_cell`). z is not refined: no layers stack along
+the axis.
 """
 
 from __future__ import annotations
@@ -25,7 +34,7 @@ from numpy.typing import NDArray
 from .._exceptions import ParameterError
 from .model import AirBoxMesh, StructureMesh
 
-__all__ = ["build_air_box", "graded_axis", "graded_sizes", "structure_bounds"]
+__all__ = ["build_air_box", "graded_axis", "graded_sizes", "refine_axis", "structure_bounds"]
 
 #: Relative slack when rounding lengths to whole cells (floating-point noise only) [-].
 _ROUND_EPS = 1e-9
@@ -142,6 +151,62 @@ def graded_axis(*, core_lo_m: float, core_hi_m: float, lo_m: float, hi_m: float,
     return coords, c_lo, c_hi
 
 
+def refine_axis(coords_m: NDArray[np.float64], *, lo_m: float, hi_m: float, cell_m: float,
+                ratio: float) -> NDArray[np.float64]:
+    """Grid lines of one axis with a uniform fine zone covering ``[lo_m, hi_m]``.
+
+    The fine zone has whole cells of (at most) ``cell_m`` centred on the requested range;
+    on each side a geometric transition (ratio at most ``ratio``, see
+    :func:`graded_sizes`) grows the cells back to the surrounding uniform size and ends on
+    one of the original grid lines, beyond which ``coords_m`` is kept unchanged (so the
+    coarse grid's node planes stay where they were).
+
+    Parameters
+    ----------
+    coords_m : numpy.ndarray
+        Original increasing grid lines, shape ``(n + 1,)``; uniform around the zone [m].
+    lo_m, hi_m : float
+        Range the fine cells must cover [m].
+    cell_m : float
+        Largest fine cell size [m].
+    ratio : float
+        Largest growth ratio of the transitions [-].
+
+    Raises
+    ------
+    ParameterError
+        When the zone and its transitions do not fit inside the uniform part of
+        ``coords_m``.
+    """
+    a = np.asarray(coords_m, dtype=np.float64)
+    d = np.diff(a)
+    centre = 0.5 * (lo_m + hi_m)
+    n_f = max(1, math.ceil((hi_m - lo_m) / cell_m - _ROUND_EPS))
+    f_lo, f_hi = centre - 0.5 * n_f * cell_m, centre + 0.5 * n_f * cell_m
+    k = int(np.searchsorted(a, centre) - 1)
+    h = float(d[min(max(k, 0), d.size - 1)])
+    # natural length of a transition from cell_m up to h at the full ratio
+    n_geo = (0 if ratio <= 1 or cell_m >= h
+             else math.ceil(math.log(h / cell_m) / math.log(ratio) - _ROUND_EPS))
+    natural = float(np.minimum(cell_m * ratio ** np.arange(1, n_geo + 1), h).sum())
+    i_lo = int(np.searchsorted(a, f_lo - natural * (1 - _ROUND_EPS), side="right") - 1)
+    i_hi = int(np.searchsorted(a, f_hi + natural * (1 - _ROUND_EPS), side="left"))
+    uniform = np.abs(d / h - 1.0) < 1e-6
+    if i_lo < 0 or i_hi >= a.size or not uniform[i_lo:i_hi].all():
+        raise ParameterError(
+            f"AirBoxSection: the refined fold zone [{f_lo:.4g}, {f_hi:.4g}] m with its "
+            f"{natural:.3g} m transitions (fold_cell_size_m {cell_m:g} m growing at "
+            f"{ratio:g} to {h:g} m) must lie inside the uniform core; enlarge the core "
+            "(core_radius_d0), shrink the zone (fold_zone_half_width_m) or coarsen it "
+            "(fold_cell_size_m; 0 switches it off).")
+    low = graded_sizes(f_lo - a[i_lo], first_m=cell_m, ratio=ratio, max_m=h)
+    high = graded_sizes(a[i_hi] - f_hi, first_m=cell_m, ratio=ratio, max_m=h)
+    fine = f_lo + cell_m * np.arange(n_f + 1)
+    fine[-1] = f_hi
+    mid = np.concatenate([f_lo - np.cumsum(low)[::-1][1:], fine, f_hi + np.cumsum(high)[:-1]])
+    return np.concatenate([a[:i_lo + 1], mid, a[i_hi:]])
+
+
 def structure_bounds(structure: StructureMesh, *, nodes: NDArray[np.int64] | None = None
                      ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Bounding box ``(lo (3,), hi (3,))`` of the structure over both shapes [m].
@@ -214,5 +279,10 @@ def build_air_box(cfg, structure: StructureMesh | None = None) -> AirBoxMesh:
         axes.append(coords)
         core_lo.append(k0)
         core_hi.append(k1)
+    if a.fold_cell_size_m > 0:
+        # the folded pleats are vertical sheets converging on the axis: refine x and y there
+        half = a.fold_zone_half_width_m
+        axes[0], axes[1] = (refine_axis(ax, lo_m=-half, hi_m=half, cell_m=a.fold_cell_size_m,
+                                        ratio=a.growth_ratio) for ax in axes[:2])
     return AirBoxMesh(x_m=axes[0], y_m=axes[1], z_m=axes[2], core_lo_m=tuple(core_lo),
                       core_hi_m=tuple(core_hi))

@@ -7,11 +7,14 @@ checked against). Field definitions: docs/meshing.md, "Report".
 from __future__ import annotations
 
 import math
+import warnings
 from typing import Any
 
 import numpy as np
 
 from .. import __version__
+from .layers import LAYER_WARNING_LIMIT, layers_per_cell
+from .mass import descent_masses, mass_properties
 from .model import AirBoxMesh, StructureMesh
 from .quality import (
     clearance_search_distance,
@@ -174,7 +177,9 @@ def mesh_report(structure: StructureMesh, air_box: AirBoxMesh | None, cfg, *,
     -------
     dict
         JSON-ready; sections ``geometry``, ``areas``, ``dimensions``, ``parts``,
-        ``quality``, ``fold``, ``lines``, ``tapes``, ``payload``, ``air_box``,
+        ``quality``, ``fold``, ``lines``, ``tapes`` (gap spans, ``radial`` skirt-to-vent
+        tapes, ``rings``), ``mass`` (parachute mass properties, descent masses),
+        ``layers_per_cell`` (folded fabric layers per ALE cell), ``payload``, ``air_box``,
         ``node_sets`` (see docs/meshing.md).
     """
     g = cfg.geometry
@@ -224,6 +229,38 @@ def mesh_report(structure: StructureMesh, air_box: AirBoxMesh | None, cfg, *,
         length = _line_lengths(pts, tp)
         tapes_entry[f"length_{state}_min_m"] = float(length.min())
         tapes_entry[f"length_{state}_max_m"] = float(length.max())
+    rp = structure.radial_tape_paths
+    if rp.size:
+        radial = {"count": int(rp.shape[0]), "elements_per_tape": int(rp.shape[1] - 1),
+                  "length_configured_m": (g.band_height_m + g.gap_height_m
+                                          + (g.disk_diameter_m - g.vent_diameter_m) / 2)}
+        for state, pts in (("reference", ref), ("folded", fold)):
+            length = _line_lengths(pts, rp)
+            radial[f"length_{state}_min_m"] = float(length.min())
+            radial[f"length_{state}_max_m"] = float(length.max())
+        tapes_entry["radial"] = radial
+    if structure.has_part("ring_tapes"):
+        rings = {}
+        for name in ("vent_edge", "disk_edge", "band_top", "skirt"):
+            nodes = structure.node_set(name)
+            if nodes.size:
+                loop = np.append(nodes, nodes[0])
+                rings[name] = {"elements": int(nodes.size),
+                               "length_reference_m": float(_line_lengths(ref, loop[None])[0]),
+                               "length_folded_m": float(_line_lengths(fold, loop[None])[0])}
+        tapes_entry["rings"] = rings
+    mass_entry = mass_properties(structure, cfg).as_dict()
+    mass_entry["descent"] = descent_masses(cfg, structure)
+    layers_entry = None
+    if air_box is not None:
+        layers_entry = layers_per_cell(structure, air_box, g.n_gores)
+        if layers_entry["max"] > LAYER_WARNING_LIMIT:
+            warnings.warn(
+                f"{cfg.case_id}: up to {layers_entry['max']} folded fabric layers share one "
+                f"ALE cell ({layers_entry['cells_above_limit']} cells above the limit of "
+                f"{LAYER_WARNING_LIMIT}); refine the air around the fold "
+                "(air_box.fold_cell_size_m) or fold less compactly (mesh.folded_radius_m)",
+                stacklevel=2)
     payload_entry = None
     if structure.has_part("payload"):
         pn = structure.node_set("payload")
@@ -252,6 +289,8 @@ def mesh_report(structure: StructureMesh, air_box: AirBoxMesh | None, cfg, *,
         "fold": fold_entry,
         "lines": lines_entry,
         "tapes": tapes_entry,
+        "mass": mass_entry,
+        "layers_per_cell": layers_entry,
         "payload": payload_entry,
         "node_sets": {k: int(v.size) for k, v in structure.node_sets.items()},
         "air_box": None if air_box is None else _air_box_entry(air_box, structure, cfg),

@@ -46,7 +46,7 @@ COARSE_OVERRIDES: Mapping[str, float] = {
 #: The stages in order (each reports its own progress).
 STAGES = ("mesh", "decks", "solve", "post", "fit", "predict", "report")
 #: Canopy parts drawn in the preview (the CLI's parafsi mesh uses the same).
-_CANOPY_PARTS = ("disk", "band", "tapes")
+_CANOPY_PARTS = ("disk", "band", "tapes", "ring_tapes")
 
 StageProgress = Callable[[str, int, int], None]
 
