@@ -32,6 +32,7 @@ ARRAY_TIMEOUT_S = 300.0
 SLURM_QUERY_TIMEOUT_S = 20.0
 #: A small sweep with coarse meshes (quick to write): 2 kinds x 2 angles = 4 array tasks.
 SWEEP = ["--set", "mesh.canopy_element_size_m=0.15", "--set", "air_box.core_cell_size_m=0.25",
+         "--set", "air_box.fold_cell_size_m=0",
          "--set", "air_box.upstream_d0=0.5", "--set", "air_box.downstream_d0=1.0",
          "--set", "air_box.lateral_d0=0.5", "--set", "sweep.flow.angle_of_attack_deg=[0,10]",
          "--set", "hpc.ntasks=1", "--set", "hpc.memory=500M",

@@ -27,7 +27,7 @@ REPO = Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "examples" / "paper_dgb.toml"
 #: Coarse meshes keep the example's two decks small (a few thousand cells).
 COARSE = ["--set", "mesh.canopy_element_size_m=0.25", "--set", "air_box.core_cell_size_m=0.5",
-          "--set", "air_box.max_cell_size_m=1.0"]
+          "--set", "air_box.max_cell_size_m=1.0", "--set", "air_box.fold_cell_size_m=0"]
 
 
 def run_cli(*args: str) -> tuple[int, str, str]:

@@ -190,7 +190,8 @@ def test_example_case_meshes_quickly_with_a_coarse_air_box(tmp_path):
     # the example file as `make demo` meshes it, with a coarser air box to keep the test fast
     out = tmp_path / "demo"
     assert _run(REPO / "examples" / "paper_dgb.toml", "-o", out, "--no-preview", "-q",
-                "--set", "air_box.core_cell_size_m=0.12") == 0
+                "--set", "air_box.core_cell_size_m=0.12",
+                "--set", "air_box.fold_cell_size_m=0.01") == 0
     report = json.loads((out / "mesh_report.json").read_text())
     assert report["cases"] == ["paper_dgb_im", "paper_dgb_fm"]
     assert abs(report["areas"]["total"]["relative_error"]) < 5e-3

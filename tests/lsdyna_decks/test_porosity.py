@@ -68,7 +68,7 @@ def test_line_and_tape_parts_are_stiffness_damped():
     cfg = tiny_case("finite_mass", payload__riser_length_m=0.3)
     deck = build_deck(cfg, tiny_structure(payload=True, riser_length_m=0.3), tiny_air_box())
     damped = {d.pid: d.coef for d in deck.find(L.DampingPartStiffness)}
-    assert damped == {3: cfg.tapes.damping, 4: cfg.tapes.damping, 8: cfg.tapes.damping,
+    assert damped == {3: cfg.tapes.damping, 4: cfg.tapes.damping, 10: cfg.tapes.damping,
                       IDS["part_riser"]: cfg.tapes.damping}
     none = build_deck(tiny_case(tapes__damping=0.0), tiny_structure(), tiny_air_box())
     assert not none.find(L.DampingPartStiffness)

@@ -39,7 +39,9 @@ PYDYNA_CHECKED = (
     L.BoundaryNonReflecting, L.LoadBodyZ, L.LoadBodyParts, L.InitialVelocityGeneration,
     L.ConstrainedExtraNodesSet, L.DatabaseBinaryD3plot, L.DatabaseGlstat, L.DatabaseMatsum,
     L.DatabaseNodout, L.DatabaseSpcforc, L.DatabaseRbdout, L.DatabaseSecforc,
-    L.DatabaseElout, L.DatabaseSbtout, L.DampingPartStiffness,
+    L.DatabaseElout, L.DatabaseSbtout, L.Hourglass, L.ControlBulkViscosity,
+    L.BoundaryAmbientEos, L.DatabaseBinaryD3part, L.DatabaseBinaryD3dump, L.LoadBodyX,
+    L.DatabaseCrossSectionSet, L.DampingPartStiffness,
 )
 #: Where PyDyna's attribute names differ (it calls PRCA "prab", a heading "title").
 PYDYNA_NAMES = {("*MAT_FABRIC", "prca"): "prab", ("*PART_INERTIA", "heading"): "title"}
@@ -47,7 +49,8 @@ PYDYNA_NAMES = {("*MAT_FABRIC", "prca"): "prab", ("*PART_INERTIA", "heading"): "
 
 def coarse_case(kind: str, **values):
     return tiny_case(kind, mesh__canopy_element_size_m=0.2, air_box__core_cell_size_m=0.4,
-                     air_box__max_cell_size_m=0.8, flow__angle_of_attack_rad=0.15, **values)
+                     air_box__max_cell_size_m=0.8, air_box__fold_cell_size_m=0.0,
+                     flow__angle_of_attack_rad=0.15, **values)
 
 
 @pytest.fixture(scope="module")

@@ -89,12 +89,13 @@ def test_deck_carries_the_same_tape_mass(seed):
     cfg, m = seed
     from parafsi.meshing import build_air_box
 
-    deck = build_deck(cfg.with_value("air_box.core_cell_size_m", 0.3), m,
-                      build_air_box(cfg.with_value("air_box.core_cell_size_m", 0.3), m))
+    coarse = cfg.with_value("air_box.core_cell_size_m", 0.3).with_value(
+        "air_box.fold_cell_size_m", 0.0)
+    deck = build_deck(coarse, m, build_air_box(coarse, m))
     sec = {s.secid: s for s in deck.find(K.SectionBeam)}
     mat = {x.mid: x for x in deck.find(K.MatCableDiscreteBeam)}
     for pid, mpl in ((3, cfg.tapes.radial_mass_per_length_kg_m),
-                     (8, cfg.tapes.ring_mass_per_length_kg_m)):
+                     (10, cfg.tapes.ring_mass_per_length_kg_m)):
         assert mat[pid].ro * sec[pid].ca == pytest.approx(mpl, rel=1e-12)
 
 

@@ -61,7 +61,7 @@ def test_deck_writes_the_angles_on_element_shell_beta(paper_fm):
     from parafsi.meshing import build_air_box, build_structure_mesh
 
     cfg = paper_fm.with_value("case.kind", "infinite_mass").with_value(
-        "air_box.core_cell_size_m", 0.3)
+        "air_box.core_cell_size_m", 0.3).with_value("air_box.fold_cell_size_m", 0.0)
     m = build_structure_mesh(cfg)
     deck = L.build_deck(cfg, m, build_air_box(cfg, m))
     shells = {k.pid if np.ndim(k.pid) == 0 else int(k.pid[0]): k

@@ -59,7 +59,7 @@ CELL_TYPES: Mapping[str, int] = MappingProxyType(
 #: Part name -> part id carried as the ``part_id`` cell data of every written mesh file
 #: (the deck writer may use the same numbers as LS-DYNA PIDs).
 PART_IDS: Mapping[str, int] = MappingProxyType(
-    {"disk": 1, "band": 2, "tapes": 3, "lines": 4, "payload": 5, "air": 6, "ring_tapes": 8})
+    {"disk": 1, "band": 2, "tapes": 3, "lines": 4, "payload": 5, "air": 6, "ring_tapes": 10})
 
 #: Air-box face name -> (axis 0/1/2 for x/y/z, 0 = low side, 1 = high side). ``inflow`` is the
 #: -Z face (the relative wind blows toward +Z), ``outflow`` the +Z face; ``sides`` (not listed

@@ -39,6 +39,7 @@ __all__ = ["COARSE_OVERRIDES", "STAGES", "DemoResult", "DemoSettings", "DropResu
 COARSE_OVERRIDES: Mapping[str, float] = {
     "mesh.canopy_element_size_m": 0.15,
     "air_box.core_cell_size_m": 0.2,
+    "air_box.fold_cell_size_m": 0.0,
     "air_box.upstream_d0": 0.5,
     "air_box.downstream_d0": 1.0,
     "air_box.lateral_d0": 0.5,

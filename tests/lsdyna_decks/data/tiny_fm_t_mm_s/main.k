@@ -26,10 +26,12 @@ $# optimpp    ialedr    bndflx    minmas
 *CONTROL_ENERGY
 $#    hgen      rwen    slnten     rylen     irgen     maten     drlen     disen
          2         2         2         2
-*CONTROL_SHELL
-$#  wrpang     esort     irnxx    istupd    theory       bwc     miter      proj
-                   1
+*CONTROL_BULK_VISCOSITY
+$#      q1        q2      type     btype    tstype
+       1.5      0.06         1
 *CONTROL_MPP_DECOMPOSITION_DISTRIBUTE_ALE_ELEMENTS
+$# overlap
+         1
 *PART
 canopy disk (MAT_FABRIC membrane)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
@@ -71,7 +73,7 @@ $#            rgbrth     a0ref        a1        a2        a3        x0        x1
 $#      v1        v2        v3                                    beta    isrefg
 
 *SET_PART_LIST_TITLE
-canopy (disk, band)
+canopy (disk and band)
 $#     sid       da1       da2       da3       da4    solver
          1
          1         2
@@ -102,15 +104,15 @@ $#     mid        ro         e      lcid        f0    tmaxf0     tramp     iread
 *PART
 ring tapes: vent band + disk edge + band top + skirt (cable)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
-         8         8         8
+        10        10        10
 *SECTION_BEAM
 $#   secid    elform      shrf   qr/irid       cst     scoor       nsm     naupd
-         8         6
+        10         6
 $#     vol      iner       cid        ca    offset     rrcon     srcon     trcon
                                     25.4        0.
 *MAT_CABLE_DISCRETE_BEAM
 $#     mid        ro         e      lcid        f0    tmaxf0     tramp     iread
-         8 3.937e-10 367.76635
+        10 3.937e-10 367.76635
 *PART
 riser (cable)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
@@ -131,12 +133,12 @@ $#     pid      coef
          3       0.1
 *DAMPING_PART_STIFFNESS
 $#     pid      coef
-         8       0.1
+        10       0.1
 *DAMPING_PART_STIFFNESS
 $#     pid      coef
          7       0.1
 *PART_INERTIA
-payload (rigid cylinder, PART_INERTIA)
+payload (rigid cylinder with PART_INERTIA)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
          5         5         5
 $#      xc        yc        zc        tm      ircs    nodeid
@@ -163,10 +165,13 @@ $#     sid       da1       da2       da3       da4    solver
          3
         22        23        24        25        26        27        28        29
         30
+*HOURGLASS
+$#    hgid       ihq        qm       ibq        q1        q2    qb/vdc        qw
+         6         1     1.e-6
 *PART
 air (multi-material ALE)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
-         6         6         6         6
+         6         6         6         6         6
 *SECTION_SOLID
 $#   secid    elform       aet                                  cohoff   gaskett
          6        11
@@ -180,16 +185,16 @@ $#      e0        v0
  0.2533125        1.
 *ALE_MULTI-MATERIAL_GROUP
 $#     sid    idtype
-         6         1
+         2         0
 *SET_PART_LIST_TITLE
-air
+air (every air part)
 $#     sid       da1       da2       da3       da4    solver
          2
          6
 *DEFINE_CURVE_TITLE
 cloth leakage 100 cfm/ft2 at 124.54 Pa: velocity vs pressure difference
 $#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
-         7
+        13
 $#                a1                  o1
                   0.                  0.
  2.0040020000000e-03 8.1743457202505e+03
@@ -199,7 +204,7 @@ $# lstrsid    alesid  lstrstyp   alestyp     nquad     ctype     direc     mcoup
 $#   start       end      pfac      fric    frcmin      norm   normtyp      damp
         0.                 0.1                 0.3
 $#       k      hmin      hmax     ileak     pleak   lcidpor     nvent  blockage
-                                       2       0.1         7
+                                       2       0.1        13
 $#  iboxid   ipenchk   intforc   ialesof    lagmul    pfacmm      thkf
                    1
 *CONTACT_AUTOMATIC_SINGLE_SURFACE
@@ -221,17 +226,17 @@ $#     sid       da1       da2       da3       da4    solver
          1
         17
 *SET_PART_LIST_TITLE
-structure (gravity, initial velocity)
+structure (gravity and initial velocity)
 $#     sid       da1       da2       da3       da4    solver
          3
-         1         2         3         4         8         5         7
+         1         2         3         4        10         5         7
 *INITIAL_VELOCITY_GENERATION
 $#      id      styp     omega        vx        vy        vz     ivatn      icid
          3         1                  0.        0.   -28600.
 $#      xc        yc        zc        nx        ny        nz     phase    irigid
 
 *DEFINE_CURVE_TITLE
-gravity (positive: body force toward -Z)
+gravity Z component (positive: body force toward -Z)
 $#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
          2
 $#                a1                  o1
@@ -251,9 +256,15 @@ $#      xc        yc        zc    explim      efac              frcpad     ieflg
 *BOUNDARY_NON_REFLECTING
 $#    ssid        ad        as
          1
+*DATABASE_BINARY_D3DUMP
+$#    cycl
+     1977.
 *DATABASE_BINARY_D3PLOT
 $#      dt      lcdt      beam     npltc    psetid
-      0.01                                       2
+     0.002                                       2
+*DATABASE_BINARY_D3PART
+$#      dt      lcdt      beam     npltc    psetid
+      0.02                                       2
 *DATABASE_FSI
 $#   dtout    binary
      0.001         3
