@@ -39,10 +39,18 @@ from ..meshing.material_axes import warp_angles_deg
 from ..meshing.model import PART_IDS, AirBoxMesh, StructureMesh
 from . import keywords as K
 from . import tables as T
+from ._sale_build import (
+    sale_air,
+    sale_fill_velocity,
+    sale_inflow_nodes,
+    sale_mesh,
+    sale_nonreflecting,
+)
 from .cost import estimate_cost
 from .deck import Deck
 from .porosity import porous_leakage_curve
 from .releases import apply_release
+from .sale import air_mesh_bytes, check_structured_release
 from .units import UnitSystem, unit_system
 
 __all__ = ["BUILDERS", "IDS", "build_deck", "build_finite_mass_deck",
@@ -185,6 +193,15 @@ class _Builder:
                          notes=(f"case kind: {cfg.case.kind}",))
         self.element_ids: dict[str, NDArray[np.int64]] = {}
         self.info: dict[str, Any] = {}
+        # S-ALE: LS-DYNA generates the air grid from control points (lsdyna_decks.sale)
+        self.structured = cfg.air_box.mesh == "structured"
+        if self.structured:
+            check_structured_release(cfg.solver.release)
+            if not self.finite and cfg.solver.inflow == "ambient":
+                raise ParameterError(
+                    f"{cfg.case_id}: solver.inflow = 'ambient' (an AET 4 element layer) has "
+                    "no S-ALE form here; use solver.inflow = 'prescribed_velocity' with "
+                    "air_box.mesh = 'structured', or air_box.mesh = 'explicit'.")
 
     # unit conversion, once per value
     def u(self, value: float, dim: str) -> float:
@@ -388,8 +405,8 @@ class _Builder:
     @property
     def ambient_parts(self) -> dict[str, int]:
         """Ambient air layers of this deck: name -> AET (infinite mass and empty tunnel)."""
-        if self.finite:
-            return {}
+        if self.finite or self.structured:
+            return {}                        # S-ALE: NONREFL mesh faces instead (sale.py)
         sv, out = self.cfg.solver, {}
         if sv.outflow == "ambient":
             out["air_outflow"] = AET_OUTFLOW
@@ -416,6 +433,8 @@ class _Builder:
         return pid.ravel()
 
     def air(self) -> None:
+        if self.structured:
+            return sale_air(self)
         fl, sv, pid = self.cfg.flow, self.cfg.solver, PART_IDS["air"]
         e0 = fl.pressure_pa / (GAMMA_AIR - 1.0)
         hg = IDS["hourglass_air"]
@@ -520,6 +539,8 @@ class _Builder:
         self._air_mesh(next_eid)
 
     def _air_mesh(self, next_eid: int) -> None:
+        if self.structured:
+            return sale_mesh(self, next_eid)
         # air box, written layer by layer would be possible; one block keeps the deck simple
         box, num, us = self.box, self.num, self.us
         self.deck.add(T.Node(nid=num.air_nodes(np.arange(box.n_nodes)),
@@ -530,6 +551,8 @@ class _Builder:
                                      nodes=num.air_nodes(box.cells())), file=AIR_FILE)
         self.info["element_id_ranges"] = {k: [int(v[0]), int(v[-1])]
                                           for k, v in self.element_ids.items()}
+        self.info["air_mesh"] = {"kind": "explicit", "cells": box.n_cells,
+                                 "nodes": box.n_nodes, "bytes_by_choice": air_mesh_bytes(box)}
 
     # --- case-specific conditions ---------------------------------------------------------------
     def _box_faces(self) -> tuple[list[str], list[str]]:
@@ -546,6 +569,8 @@ class _Builder:
                                         np.array([self.s.confluence_node]))))
 
     def _nonreflecting(self, faces: list[str]) -> None:
+        if self.structured:
+            return sale_nonreflecting(self, faces)
         seg = np.concatenate([self.box.face_segments(f) for f in faces])
         self.deck.add(T.SetSegment(title="non-reflecting faces: " + " ".join(faces),
                                    sid=IDS["segment_set_nonreflecting"],
@@ -577,12 +602,15 @@ class _Builder:
             self._confluence_set()
             d.add(K.BoundarySpcSet(nsid=IDS["node_set_confluence"], dofx=1, dofy=1, dofz=1))
         inflow, others = self._box_faces()
-        d.add(T.SetNodeList(title="inflow: " + " ".join(inflow)
-                            + (" (ambient layer)" if "air_inflow" in self.ambient_parts
-                               else ""),
-                            sid=IDS["node_set_inflow"],
-                            nodes=self.num.air_nodes(self._inflow_nodes(inflow))),
-              file=AIR_FILE)
+        if self.structured:
+            sale_inflow_nodes(self, inflow, IDS["node_set_inflow"])
+        else:
+            d.add(T.SetNodeList(title="inflow: " + " ".join(inflow)
+                                + (" (ambient layer)" if "air_inflow" in self.ambient_parts
+                                   else ""),
+                                sid=IDS["node_set_inflow"],
+                                nodes=self.num.air_nodes(self._inflow_nodes(inflow))),
+                  file=AIR_FILE)
         # one curve per component in deck velocity units, SF = 1: a zero component is a
         # zero curve, never SF = 0 (LS-DYNA reads SF = 0 as its default 1.0)
         ramp = self.cfg.run.inflow_ramp_s
@@ -598,13 +626,17 @@ class _Builder:
             others = [f for f in others if f != "outflow"]
         if others:
             self._nonreflecting(others)
-        if ramp == 0:
+        if self.structured:
+            sale_fill_velocity(self, v if ramp == 0 else None)
+        elif ramp == 0:
             self._fill_velocity(v)
         self.info["boundaries"] = {
             "inflow_faces": inflow, "nonreflecting_faces": others,
             "inflow": self.cfg.solver.inflow,
             "outflow": self.cfg.solver.outflow, "inflow_ramp_s": ramp,
             "initial_air_velocity_m_s": (v.tolist() if ramp == 0 else [0.0, 0.0, 0.0])}
+        if self.structured:
+            self.info["boundaries"]["outflow"] = "non_reflecting (S-ALE mesh face)"
 
     def _fill_velocity(self, v: NDArray[np.float64]) -> None:
         """Plane container below the box (normal +Z, head side = the whole box) giving the air
@@ -643,9 +675,15 @@ class _Builder:
                   kw(lcid=lcid, sf=1.0))
         d.add(K.LoadBodyParts(psid=IDS["part_set_structure"]))
         z_cg = -(cfg.payload.riser_length_m + 0.5 * cfg.payload.height_m)
-        d.add(K.AleReferenceSystemGroup(sid=IDS["part_set_air"], stype=0, prtype=4,
-                                        prid=IDS["node_set_payload"], bctran=0, bcexp=7,
-                                        bcrot=7, xc=0.0, yc=0.0, zc=self.u(z_cg, "length")))
+        if self.structured:
+            # the S-ALE grid translates with its origin node NID0 (the confluence point),
+            # the counterpart of PRTYPE 4 without expansion and rotation; air at rest
+            sale_fill_velocity(self, None)
+        else:
+            d.add(K.AleReferenceSystemGroup(sid=IDS["part_set_air"], stype=0, prtype=4,
+                                            prid=IDS["node_set_payload"], bctran=0,
+                                            bcexp=7, bcrot=7, xc=0.0, yc=0.0,
+                                            zc=self.u(z_cg, "length")))
         faces = ["inflow", "outflow", "side_xmin", "side_xmax", "side_ymin", "side_ymax"]
         self._nonreflecting(faces)
         self.info["boundaries"] = {"inflow_faces": [], "nonreflecting_faces": faces,

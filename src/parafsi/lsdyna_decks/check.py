@@ -380,7 +380,14 @@ def _check_coupling(keywords, parts, sections) -> list[str]:
                 if sec is not None and not isinstance(sec, (SectionShell, SectionBeam)):
                     errors.append(f"{kw.keyword_line}: structure part {pid} is a "
                                   f"{sec.keyword} part, not a Lagrangian shell/beam part")
+        # an S-ALE mesh part (*ALE_STRUCTURED_MESH DPID) has no *PART and is an ALE part
+        sale_parts = {getattr(k, "dpid", None) for k in keywords
+                      if k.keyword == "*ALE_STRUCTURED_MESH"}
         for pid in _set_parts(keywords, kw.alesid, kw.alestyp or 0):
+            if pid not in parts and pid not in sale_parts:
+                errors.append(f"{kw.keyword_line}: fluid part {pid} is neither a *PART nor "
+                              "an *ALE_STRUCTURED_MESH part")
+                continue
             sec = sections.get(parts[pid].secid) if pid in parts else None
             if sec is not None and not (isinstance(sec, SectionSolid)
                                         and sec.elform in (5, 6, 7, 11, 12)):

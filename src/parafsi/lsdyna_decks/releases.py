@@ -82,6 +82,10 @@ RELEASE_FEATURES: tuple[ReleaseFeature, ...] = (
     ReleaseFeature("*CONTROL_ENERGY", "irgen", "R11.1", "refuse", "field 5 (IRGEN)",
                    _OR + "Keyword971_R11.1/CONTROL_CARDS/control_energy.cfg (HGEN RWEN "
                    "SLNTEN RYLEN IRGEN)"),
+    ReleaseFeature("*ALE_STRUCTURED_MULTI-MATERIAL_GROUP", "ammgnm", "R13.0", "refuse",
+                   "the keyword (S-ALE air, air_box.mesh = 'structured')",
+                   "Oasys PRIMER 22.1 manual, 'ALE': the keyword was introduced with Ansys "
+                   "LS-DYNA R13 (mid 2021); parafsi.lsdyna_decks.sale"),
 )
 
 

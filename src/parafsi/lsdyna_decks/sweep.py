@@ -23,7 +23,7 @@ import io
 import os
 import re
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -60,6 +60,9 @@ class CaseDeck:
     long_format : bool
     size_bytes : int
     report : CheckReport
+    air_mesh : dict
+        The deck's ``air_mesh`` entry: ``kind`` (explicit or structured), cells, and
+        ``bytes_by_choice`` (air-mesh size for both choices).
     """
 
     case_id: str
@@ -70,6 +73,7 @@ class CaseDeck:
     long_format: bool
     size_bytes: int
     report: CheckReport
+    air_mesh: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True, slots=True)
@@ -146,7 +150,8 @@ def write_case_deck(cfg, directory: str | os.PathLike, *, structure=None, air_bo
     write_case_json(d, cfg, deck_checksum_sha256=rendered.checksum, extra=extra)
     return CaseDeck(case_id=cfg.case_id, kind=cfg.case.kind, directory=d, files=files,
                     checksum=rendered.checksum, long_format=rendered.long_format,
-                    size_bytes=rendered.size_bytes(), report=report)
+                    size_bytes=rendered.size_bytes(), report=report,
+                    air_mesh=dict(deck.info.get("air_mesh", {})))
 
 
 def manifest_rows(sweep: Sweep) -> tuple[list[str], list[list[Any]]]:
