@@ -10,7 +10,9 @@ Three writers of the same nodes and hexahedra (fixed format, one-line solids):
 3. PyDyna: ``keywords.Node`` / ``keywords.ElementSolid`` DataFrames and ``Deck.export_file``
    (it writes the two-card solid form, so its file is larger; MB/s compares fairly).
 
-Also timed: the whole infinite-mass deck of the same box (builder, checker, all files).
+Also timed: the whole infinite-mass deck of the same box (builder, checker, all files), and
+that deck with the air box explicit against S-ALE cards (``air_box.mesh``): size and time
+ratios of the two choices.
 
     .venv/bin/python benchmarks/bench_decks.py [--cells 1000000] [--pydyna-cells N]
 """
@@ -110,6 +112,27 @@ def whole_deck(box: AirBoxMesh, folder: Path) -> tuple[float, float, int]:
     return time.perf_counter() - t, check_s, rendered.size_bytes()
 
 
+def structured_vs_explicit(box: AirBoxMesh, folder: Path) -> dict[str, tuple[float, int]]:
+    """The same infinite-mass deck (tiny structure) with the air box explicit and as S-ALE
+    cards: (build + check + render + write seconds, bytes) for each choice."""
+    import sys
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from tests.lsdyna_decks.conftest import tiny_case, tiny_structure
+
+    from parafsi.lsdyna_decks.builders import build_deck
+
+    out = {}
+    for mesh in ("explicit", "structured"):
+        t = time.perf_counter()
+        deck = build_deck(tiny_case(air_box__mesh=mesh, flow__angle_of_attack_rad=0.0),
+                          tiny_structure(), box)
+        rendered = deck.render()
+        check_deck(deck, rendered).raise_if_failed()
+        deck.write(folder / mesh, rendered=rendered)
+        out[mesh] = (time.perf_counter() - t, rendered.size_bytes())
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--cells", type=int, default=1_000_000)
@@ -127,6 +150,7 @@ def main() -> None:
         pyd_box = box if args.pydyna_cells is None else air_box(args.pydyna_cells)
         pyd = write_pydyna(tmp / "pydyna.k", *data(pyd_box))
         whole_s, check_s, whole_b = whole_deck(box, tmp / "whole")
+        choice = structured_vs_explicit(box, tmp / "choice")
     mb = ours_b / 1e6
     rate = mb / ours_s
     print(f"parafsi      {ours_s:7.3f} s  {mb:7.1f} MB  {rate:7.1f} MB/s")
@@ -143,6 +167,10 @@ def main() -> None:
               f"({pyd_box.n_cells:,} cells, two-card solids)")
     print(f"whole infinite-mass deck (build + check + render + write, all files): "
           f"{whole_s:.3f} s for {whole_b / 1e6:.1f} MB (checker {check_s:.3f} s)")
+    (ex_s, ex_b), (st_s, st_b) = choice["explicit"], choice["structured"]
+    print(f"air_box.mesh: explicit {ex_b / 1e6:.2f} MB in {ex_s:.3f} s, structured (S-ALE) "
+          f"{st_b / 1e6:.3f} MB in {st_s:.3f} s: deck size ratio explicit/structured "
+          f"{ex_b / st_b:.0f}x, time ratio {ex_s / st_s:.0f}x (whole deck, same run)")
     limit_s = TARGET_S * box.n_cells / 1e6
     print(f"target time: < {limit_s:.2f} s for {box.n_cells:,} cells: "
           f"{'met' if ours_s < limit_s else 'missed'} ({ours_s:.3f} s)")
