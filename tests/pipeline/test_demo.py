@@ -23,7 +23,7 @@ def demo(tmp_path_factory):
     """One reduced demo (6 embedded runs, 200 Monte Carlo samples), shared by the tests."""
     out = tmp_path_factory.mktemp("demo")
     calls: list[tuple[str, int, int]] = []
-    result = run_demo(CASE, out, DemoSettings.quick(payload_masses_kg=(206.28,)),
+    result = run_demo(CASE, out, DemoSettings.quick(payload_masses_kg=(206.74,)),
                       progress=lambda s, d, t: calls.append((s, d, t)))
     return result, calls
 
@@ -75,8 +75,8 @@ def test_seed_comparison_is_computed_from_the_runs(demo):
     result, _ = demo
     rows = {(r["kind"], r["angle_of_attack_rad"], r["payload_mass_kg"]): r
             for r in _summary(result.out)}
-    im = rows[("infinite_mass", "0", "206.28")]
-    fm = rows[("finite_mass", "0", "206.28")]
+    im = rows[("infinite_mass", "0", "206.74")]
+    fm = rows[("finite_mass", "0", "206.74")]
     comp = {c["key"]: c for c in seed_comparison(result)}
     assert set(comp) == set(SEED_VALUES)
     # csv round trip of a float: 1e-9 relative is far above its printing precision

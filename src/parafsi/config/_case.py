@@ -61,7 +61,7 @@ class CaseConfig:
     canopy : CanopySection, default: CanopySection()
         ``[canopy]``: DGB canopy dimensions (D0 and proportions, or explicit).
     lines : LinesSection, default: LinesSection()
-        ``[lines]``: suspension lines and radial tapes (count, length, cord).
+        ``[lines]``: suspension lines (count, length, cord).
     tapes : TapesSection, default: TapesSection()
         ``[tapes]``: radial and circumferential reinforcement tapes (width, mass, EA).
     fabric : FabricSection, default: FabricSection()

@@ -112,10 +112,10 @@ class CanopySection(Section):
 
 @dataclass(frozen=True, kw_only=True, slots=True)
 class LinesSection(Section):
-    """Suspension lines (one per gore seam) and the radial tapes across the gap.
+    """Suspension lines (one per gore seam).
 
-    The material fields also make the tapes (same cord) and, when the payload hangs below
-    the confluence point on a riser (``payload.riser_length_m`` > 0), the riser.
+    The material fields also make the riser when the payload hangs below the confluence
+    point on one (``payload.riser_length_m`` > 0); the tapes have their own ``[tapes]``.
     """
 
     table: ClassVar[str] = "lines"
