@@ -24,6 +24,7 @@ import parafsi.lsdyna_decks as L
 from parafsi import ParameterError
 from parafsi.config._sections import LSDYNA_RELEASES
 from parafsi.lsdyna_decks import keywords as K
+from parafsi.lsdyna_decks import sale as S
 from parafsi.lsdyna_decks import tables as T
 from parafsi.lsdyna_decks._base import Keyword
 from parafsi.lsdyna_decks.builders import build_deck
@@ -45,7 +46,7 @@ PYDYNA_NAMES = {"prca": "prab", "qb": "qb_vdc"}
 
 
 def _keyword_classes():
-    for mod in (K, T):
+    for mod in (K, T, S):
         for name in mod.__all__:
             cls = getattr(mod, name)
             if isinstance(cls, type) and issubclass(cls, Keyword) and cls.keyword:
@@ -104,7 +105,7 @@ GEOMETRIES = {
                             mesh__folded_radius_m=0.25),
 }
 COARSE = dict(mesh__canopy_element_size_m=0.3, air_box__core_cell_size_m=0.5,
-              air_box__max_cell_size_m=1.0)
+              air_box__max_cell_size_m=1.0, air_box__fold_cell_size_m=0.0)
 
 
 @pytest.fixture(scope="module")
@@ -230,7 +231,9 @@ def test_cost_preview_reproduces_the_hand_calculation():
     # fabric sqrt(E / (rho (1 - nu^2))) = 907 m/s, air step 0.67 x 0.04 / (c + V) = 7.3e-5 s
     # (c = 340 m/s); the preview must agree to 1 % (the review rounds to 3 digits), and its
     # fabric step must equal TSSFAC x L_s / 907 m/s with L_s from an independent loop
-    cfg = tiny_case("finite_mass")
+    # (the review's 40 mm air cells: the refined fold zone switched off; the refined deck's
+    # step follows from its smallest cell by the same formula, checked below)
+    cfg = tiny_case("finite_mass", air_box__fold_cell_size_m=0.0)
     structure = build_structure_mesh(cfg, payload=True)
     box = build_air_box(cfg, structure)
     cost = estimate_cost(cfg, structure, box)
@@ -248,6 +251,11 @@ def test_cost_preview_reproduces_the_hand_calculation():
                            structure, box)
     assert scaled["timestep_fabric_s"] == pytest.approx(0.67 * 5e-5)
     assert scaled["timestep_air_s"] == cost["timestep_air_s"]
+    refined_cfg = tiny_case("finite_mass")
+    refined = estimate_cost(refined_cfg, structure, build_air_box(refined_cfg, structure))
+    dx = refined_cfg.air_box.fold_cell_size_m
+    assert refined["timestep_air_s"] == pytest.approx(
+        cost["timestep_air_s"] * dx / cfg.air_box.core_cell_size_m, rel=0.01)
     empty = estimate_cost(tiny_case("empty_tunnel"), None, box)
     assert empty["controlled_by"] == "air" and empty["end_time_s"] == 0.1
     assert empty["memory_words"] < cost["memory_words"]

@@ -35,6 +35,7 @@ CASE_TOML = textwrap.dedent("""
     [air_box]
     core_cell_size_m = 0.5
     max_cell_size_m = 1.0
+    fold_cell_size_m = 0.0
     [solver]
     parallel = "smp"
     ncpu = 3

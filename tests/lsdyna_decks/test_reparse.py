@@ -41,7 +41,7 @@ PYDYNA_CHECKED = (
     L.DatabaseNodout, L.DatabaseSpcforc, L.DatabaseRbdout, L.DatabaseSecforc,
     L.DatabaseElout, L.DatabaseSbtout, L.Hourglass, L.ControlBulkViscosity,
     L.BoundaryAmbientEos, L.DatabaseBinaryD3part, L.DatabaseBinaryD3dump, L.LoadBodyX,
-    L.DatabaseCrossSectionSet,
+    L.DatabaseCrossSectionSet, L.DampingPartStiffness,
 )
 #: Where PyDyna's attribute names differ (it calls PRCA "prab", a heading "title").
 PYDYNA_NAMES = {("*MAT_FABRIC", "prca"): "prab", ("*PART_INERTIA", "heading"): "title"}
@@ -49,7 +49,8 @@ PYDYNA_NAMES = {("*MAT_FABRIC", "prca"): "prab", ("*PART_INERTIA", "heading"): "
 
 def coarse_case(kind: str, **values):
     return tiny_case(kind, mesh__canopy_element_size_m=0.2, air_box__core_cell_size_m=0.4,
-                     air_box__max_cell_size_m=0.8, flow__angle_of_attack_rad=0.15, **values)
+                     air_box__max_cell_size_m=0.8, air_box__fold_cell_size_m=0.0,
+                     flow__angle_of_attack_rad=0.15, **values)
 
 
 @pytest.fixture(scope="module")
@@ -181,5 +182,12 @@ def test_mesh_files_reparse_with_dynars_and_lsdyna_mesh_reader(meshes, tmp_path,
                        structure.reference_points_m[structure.node_set("canopy")],
                        rtol=0, atol=_written_decimals_tol(ref.xyz) * scale)
     ms = lsdyna_mesh_reader.Deck(str(tmp_path / STRUCTURE_FILE))
-    assert sum(s.eid.size for s in ms.element_shell_sections) == sum(k.eid.size
-                                                                     for k in shells)
+    # lsdyna-mesh-reader knows no *ELEMENT_SHELL_BETA: it reads each of its two-line rows
+    # as two shells (the THIC/BETA line as eid 0), so its odd rows are ours
+    betas = [k for k in deck.files[STRUCTURE_FILE] if isinstance(k, L.ElementShellBeta)]
+    assert betas and not any(isinstance(k, L.ElementShell) and k.pid in (1, 2)
+                             for k in shells)
+    got_eids = np.concatenate([s.eid for s in ms.element_shell_sections])
+    want = np.concatenate([np.column_stack([k.eid, np.zeros_like(k.eid)]).ravel()
+                           for k in betas] + [k.eid for k in shells])
+    assert np.array_equal(got_eids, want)

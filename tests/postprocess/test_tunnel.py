@@ -31,7 +31,7 @@ def _case(units="kg-m-s", angle=0.0):
     cfg = CaseConfig().with_value("case.kind", "empty_tunnel")
     for k, v in {"case.unit_system": units, "mesh.canopy_element_size_m": 0.3,
                  "air_box.core_cell_size_m": 0.6, "air_box.max_cell_size_m": 1.2,
-                 "flow.angle_of_attack_rad": angle}.items():
+                 "air_box.fold_cell_size_m": 0.0, "flow.angle_of_attack_rad": angle}.items():
         cfg = cfg.with_value(k, v)
     return cfg
 
@@ -132,6 +132,7 @@ def test_clear_errors(tmp_path):
     im = CaseConfig()
     write_case_deck(im.with_value("mesh.canopy_element_size_m", 0.3)
                     .with_value("air_box.core_cell_size_m", 0.6)
-                    .with_value("air_box.max_cell_size_m", 1.2), tmp_path / "im")
+                    .with_value("air_box.max_cell_size_m", 1.2)
+                    .with_value("air_box.fold_cell_size_m", 0.0), tmp_path / "im")
     with pytest.raises(ReadError, match="not 'empty_tunnel'"):
         check_empty_tunnel(tmp_path / "im")

@@ -35,14 +35,24 @@ from numpy.typing import NDArray
 
 from .._exceptions import ParameterError
 from ..constants import GAMMA_AIR
+from ..meshing.material_axes import warp_angles_deg
 from ..meshing.model import PART_IDS, AirBoxMesh, StructureMesh
 from ..units import UnitSystem
 from ..units import deck_unit_system as unit_system
 from . import keywords as K
 from . import tables as T
+from ._sale_build import (
+    sale_air,
+    sale_fill_velocity,
+    sale_inflow_nodes,
+    sale_mesh,
+    sale_nonreflecting,
+)
 from .cost import estimate_cost
 from .deck import Deck
+from .porosity import porous_leakage_curve
 from .releases import apply_release
+from .sale import air_mesh_bytes, check_structured_release
 
 __all__ = ["BUILDERS", "IDS", "build_deck", "build_empty_tunnel_deck",
            "build_finite_mass_deck", "build_infinite_mass_deck", "coupling_nquad"]
@@ -65,6 +75,7 @@ IDS: Mapping[str, int] = MappingProxyType({
     "curve_gravity": 2, "curve_line_force": 3, "curve_riser_force": 4,
     "curve_inflow_x": 5, "curve_inflow_y": 6, "curve_inflow_z": 7, "curve_gravity_x": 8,
     "curve_ambient_energy": 9, "curve_ambient_volume": 10,
+    "curve_radial_tape_force": 11, "curve_ring_tape_force": 12, "curve_porous_leakage": 13,
     "dbfsi_canopy": 1, "dbfsi_disk": 2, "dbfsi_band": 3,
     "cross_section_lines": 1,
 })
@@ -183,6 +194,15 @@ class _Builder:
                          notes=(f"case kind: {cfg.case.kind}",))
         self.element_ids: dict[str, NDArray[np.int64]] = {}
         self.info: dict[str, Any] = {}
+        # S-ALE: LS-DYNA generates the air grid from control points (lsdyna_decks.sale)
+        self.structured = cfg.air_box.mesh == "structured"
+        if self.structured:
+            check_structured_release(cfg.solver.release)
+            if not self.finite and cfg.solver.inflow == "ambient":
+                raise ParameterError(
+                    f"{cfg.case_id}: solver.inflow = 'ambient' (an AET 4 element layer) has "
+                    "no S-ALE form here; use solver.inflow = 'prescribed_velocity' with "
+                    "air_box.mesh = 'structured', or air_box.mesh = 'explicit'.")
 
     # unit conversion, once per value
     def u(self, value: float, dim: str) -> float:
@@ -302,11 +322,53 @@ class _Builder:
         self._line_material(PART_IDS["lines"], ln.cross_section_area_m2,
                             f"suspension lines ({ln.model})")
         if self.s.has_part("tapes"):
-            self._line_material(PART_IDS["tapes"], ln.cross_section_area_m2,
-                                f"radial tapes across the gap ({ln.model})")
+            self._tape_material(PART_IDS["tapes"], "radial",
+                                f"radial seam tapes from skirt to vent ({ln.model})")
+        if self.s.has_part("ring_tapes"):
+            self._tape_material(PART_IDS["ring_tapes"], "ring",
+                                "ring tapes: vent band + disk edge + band top + skirt "
+                                f"({ln.model})")
         if self.riser is not None:
             area = ln.riser_cross_section_area_m2 or ln.count * ln.cross_section_area_m2
             self._line_material(IDS["part_riser"], area, f"riser ({ln.model})")
+        self.line_damping()
+
+    def _tape_material(self, pid: int, family: str, title: str) -> None:
+        """Tapes: cables of section CA = width x thickness whose density and modulus give the
+        case's mass per length and EA exactly (or seatbelts with MPUL and an EA curve)."""
+        t = self.cfg.tapes
+        area = t.cross_section_area_m2(family)
+        ea = getattr(t, f"{family}_stiffness_n")
+        mpl = getattr(t, f"{family}_mass_per_length_kg_m")
+        if self.cfg.lines.model == "cable":
+            self.deck.add(
+                K.Part(heading=title, pid=pid, secid=pid, mid=pid),
+                K.SectionBeam(secid=pid, elform=6, ca=self.u(area, "area"), offset=0.0),
+                K.MatCableDiscreteBeam(mid=pid, ro=self.u(mpl / area, "density"),
+                                       e=self.u(ea / area, "pressure")))
+            return
+        curve = IDS[f"curve_{family}_tape_force"]
+        self.deck.add(
+            K.Part(heading=title, pid=pid, secid=pid, mid=pid),
+            K.SectionSeatbelt(secid=pid, area=self.u(area, "area")),
+            K.MatSeatbelt(mid=pid, mpul=self.u(mpl, "mass_per_length"), llcid=curve,
+                          ulcid=curve),
+            T.DefineCurve(lcid=curve, title=f"{family} tapes: force vs engineering strain",
+                          a1=np.array([0.0, SEATBELT_CURVE_STRAIN]),
+                          o1=np.array([0.0, self.u(ea, "force") * SEATBELT_CURVE_STRAIN])))
+
+    def line_damping(self) -> None:
+        """*DAMPING_PART_STIFFNESS on every line and tape part (stiffness-weighted Rayleigh
+        damping against the undamped cable oscillation and snap loads)."""
+        coef = self.cfg.tapes.damping
+        if not coef:
+            return
+        pids = [PART_IDS[n] for n in ("lines", "tapes", "ring_tapes") if self.s.has_part(n)]
+        if self.riser is not None:
+            pids.append(IDS["part_riser"])
+        for pid in pids:
+            self.deck.add(K.DampingPartStiffness(pid=pid, coef=coef))
+        self.info["line_damping"] = {"parts": pids, "coef": coef}
 
     def payload(self) -> None:
         p, pid = self.cfg.payload, PART_IDS["payload"]
@@ -344,8 +406,8 @@ class _Builder:
     @property
     def ambient_parts(self) -> dict[str, int]:
         """Ambient air layers of this deck: name -> AET (infinite mass and empty tunnel)."""
-        if self.finite:
-            return {}
+        if self.finite or self.structured:
+            return {}                        # S-ALE: NONREFL mesh faces instead (sale.py)
         sv, out = self.cfg.solver, {}
         if sv.outflow == "ambient":
             out["air_outflow"] = AET_OUTFLOW
@@ -372,6 +434,8 @@ class _Builder:
         return pid.ravel()
 
     def air(self) -> None:
+        if self.structured:
+            return sale_air(self)
         fl, sv, pid = self.cfg.flow, self.cfg.solver, PART_IDS["air"]
         e0 = fl.pressure_pa / (GAMMA_AIR - 1.0)
         hg = IDS["hourglass_air"]
@@ -412,11 +476,19 @@ class _Builder:
     def coupling(self) -> None:
         sv = self.cfg.solver
         nquad = coupling_nquad(self.cfg, self.s, self.box)
+        porous = porous_leakage_curve(self.cfg, self.us, IDS["curve_porous_leakage"])
+        if porous is not None:
+            self.deck.add(porous)
+            self.info["porous_leakage"] = {
+                "permeability_cfm_ft2": self.cfg.fabric.permeability_cfm_ft2,
+                "test_pressure_pa": self.cfg.fabric.permeability_test_pressure_pa,
+                "curve": IDS["curve_porous_leakage"]}
         self.deck.add(K.ConstrainedLagrangeInSolid(
             lstrsid=IDS["part_set_canopy"], alesid=PART_IDS["air"], lstrstyp=0, alestyp=1,
             nquad=nquad, ctype=sv.coupling_type, direc=sv.coupling_direction, mcoup=0,
             start=0.0, pfac=sv.coupling_pfac, frcmin=sv.coupling_frcmin,
-            ileak=sv.coupling_ileak, pleak=sv.coupling_pleak, ipenchk=1))
+            ileak=sv.coupling_ileak, pleak=sv.coupling_pleak, ipenchk=1,
+            lcidpor=None if porous is None else IDS["curve_porous_leakage"]))
         self.info["coupling_nquad"] = nquad
         if sv.self_contact:
             self.deck.add(K.ContactAutomaticSingleSurface(
@@ -445,6 +517,12 @@ class _Builder:
                 continue
             self.element_ids[name] = eids
             conn = num.struct_nodes(part.cells)
+            if name in _canopy_parts(s):
+                # warp along each gore's centreline: BETA from edge N1 -> N2 (AOPT = 0)
+                beta = warp_angles_deg(s, name, self.cfg.geometry.n_gores)
+                self.deck.add(T.ElementShellBeta(eid=eids, pid=PART_IDS[name], nodes=conn,
+                                                 beta=beta), file=STRUCTURE_FILE)
+                continue
             kw = T.ElementShell if part.cell_type == "quad" else line_kw
             self.deck.add(kw(eid=eids, pid=PART_IDS[name], nodes=conn), file=STRUCTURE_FILE)
         riser_eid = next_eid
@@ -462,6 +540,8 @@ class _Builder:
         self._air_mesh(next_eid)
 
     def _air_mesh(self, next_eid: int) -> None:
+        if self.structured:
+            return sale_mesh(self, next_eid)
         # air box, written layer by layer would be possible; one block keeps the deck simple
         box, num, us = self.box, self.num, self.us
         self.deck.add(T.Node(nid=num.air_nodes(np.arange(box.n_nodes)),
@@ -472,6 +552,8 @@ class _Builder:
                                      nodes=num.air_nodes(box.cells())), file=AIR_FILE)
         self.info["element_id_ranges"] = {k: [int(v[0]), int(v[-1])]
                                           for k, v in self.element_ids.items()}
+        self.info["air_mesh"] = {"kind": "explicit", "cells": box.n_cells,
+                                 "nodes": box.n_nodes, "bytes_by_choice": air_mesh_bytes(box)}
 
     # --- case-specific conditions ---------------------------------------------------------------
     def _box_faces(self) -> tuple[list[str], list[str]]:
@@ -488,6 +570,8 @@ class _Builder:
                                         np.array([self.s.confluence_node]))))
 
     def _nonreflecting(self, faces: list[str]) -> None:
+        if self.structured:
+            return sale_nonreflecting(self, faces)
         seg = np.concatenate([self.box.face_segments(f) for f in faces])
         self.deck.add(T.SetSegment(title="non-reflecting faces: " + " ".join(faces),
                                    sid=IDS["segment_set_nonreflecting"],
@@ -519,12 +603,15 @@ class _Builder:
             self._confluence_set()
             d.add(K.BoundarySpcSet(nsid=IDS["node_set_confluence"], dofx=1, dofy=1, dofz=1))
         inflow, others = self._box_faces()
-        d.add(T.SetNodeList(title="inflow: " + " ".join(inflow)
-                            + (" (ambient layer)" if "air_inflow" in self.ambient_parts
-                               else ""),
-                            sid=IDS["node_set_inflow"],
-                            nodes=self.num.air_nodes(self._inflow_nodes(inflow))),
-              file=AIR_FILE)
+        if self.structured:
+            sale_inflow_nodes(self, inflow, IDS["node_set_inflow"])
+        else:
+            d.add(T.SetNodeList(title="inflow: " + " ".join(inflow)
+                                + (" (ambient layer)" if "air_inflow" in self.ambient_parts
+                                   else ""),
+                                sid=IDS["node_set_inflow"],
+                                nodes=self.num.air_nodes(self._inflow_nodes(inflow))),
+                  file=AIR_FILE)
         # one curve per component in deck velocity units, SF = 1: a zero component is a
         # zero curve, never SF = 0 (LS-DYNA reads SF = 0 as its default 1.0)
         ramp = self.cfg.run.inflow_ramp_s
@@ -540,13 +627,17 @@ class _Builder:
             others = [f for f in others if f != "outflow"]
         if others:
             self._nonreflecting(others)
-        if ramp == 0:
+        if self.structured:
+            sale_fill_velocity(self, v if ramp == 0 else None)
+        elif ramp == 0:
             self._fill_velocity(v)
         self.info["boundaries"] = {
             "inflow_faces": inflow, "nonreflecting_faces": others,
             "inflow": self.cfg.solver.inflow,
             "outflow": self.cfg.solver.outflow, "inflow_ramp_s": ramp,
             "initial_air_velocity_m_s": (v.tolist() if ramp == 0 else [0.0, 0.0, 0.0])}
+        if self.structured:
+            self.info["boundaries"]["outflow"] = "non_reflecting (S-ALE mesh face)"
 
     def _fill_velocity(self, v: NDArray[np.float64]) -> None:
         """Plane container below the box (normal +Z, head side = the whole box) giving the air
@@ -585,9 +676,15 @@ class _Builder:
                   kw(lcid=lcid, sf=1.0))
         d.add(K.LoadBodyParts(psid=IDS["part_set_structure"]))
         z_cg = -(cfg.payload.riser_length_m + 0.5 * cfg.payload.height_m)
-        d.add(K.AleReferenceSystemGroup(sid=IDS["part_set_air"], stype=0, prtype=4,
-                                        prid=IDS["node_set_payload"], bctran=0, bcexp=7,
-                                        bcrot=7, xc=0.0, yc=0.0, zc=self.u(z_cg, "length")))
+        if self.structured:
+            # the S-ALE grid translates with its origin node NID0 (the confluence point),
+            # the counterpart of PRTYPE 4 without expansion and rotation; air at rest
+            sale_fill_velocity(self, None)
+        else:
+            d.add(K.AleReferenceSystemGroup(sid=IDS["part_set_air"], stype=0, prtype=4,
+                                            prid=IDS["node_set_payload"], bctran=0,
+                                            bcexp=7, bcrot=7, xc=0.0, yc=0.0,
+                                            zc=self.u(z_cg, "length")))
         faces = ["inflow", "outflow", "side_xmin", "side_xmax", "side_ymin", "side_ymax"]
         self._nonreflecting(faces)
         self.info["boundaries"] = {"inflow_faces": [], "nonreflecting_faces": faces,

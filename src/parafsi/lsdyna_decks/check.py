@@ -53,6 +53,7 @@ from .tables import (
     ElementBeam,
     ElementSeatbelt,
     ElementShell,
+    ElementShellBeta,
     ElementSolid,
     Include,
 )
@@ -62,7 +63,8 @@ __all__ = ["MAX_LINE", "CheckReport", "check_deck"]
 #: Longest data line in standard and long format [columns].
 MAX_LINE = {False: 80, True: 160}
 #: Element keyword -> the section keyword its parts must use.
-_ELEMENT_SECTION = {ElementShell: SectionShell, ElementBeam: SectionBeam,
+_ELEMENT_SECTION = {ElementShell: SectionShell, ElementShellBeta: SectionShell,
+                    ElementBeam: SectionBeam,
                     ElementSolid: SectionSolid, ElementSeatbelt: SectionSeatbelt}
 #: ELFORM of a multi-material ALE solid (one-point multi-material element).
 _MMALE_ELFORM = 11
@@ -305,7 +307,8 @@ def _check_elements(keywords, parts, sections) -> list[str]:
 def _part_nodes(keywords, pids: set[int]) -> NDArray[np.int64]:
     chunks = []
     for kw in keywords:
-        if isinstance(kw, (ElementShell, ElementBeam, ElementSolid, ElementSeatbelt)):
+        if isinstance(kw, (ElementShell, ElementShellBeta, ElementBeam, ElementSolid,
+                           ElementSeatbelt)):
             pid = np.broadcast_to(np.asarray(kw.pid), kw.eid.shape)
             sel = np.isin(pid, list(pids))
             if sel.any():
@@ -377,7 +380,14 @@ def _check_coupling(keywords, parts, sections) -> list[str]:
                 if sec is not None and not isinstance(sec, (SectionShell, SectionBeam)):
                     errors.append(f"{kw.keyword_line}: structure part {pid} is a "
                                   f"{sec.keyword} part, not a Lagrangian shell/beam part")
+        # an S-ALE mesh part (*ALE_STRUCTURED_MESH DPID) has no *PART and is an ALE part
+        sale_parts = {getattr(k, "dpid", None) for k in keywords
+                      if k.keyword == "*ALE_STRUCTURED_MESH"}
         for pid in _set_parts(keywords, kw.alesid, kw.alestyp or 0):
+            if pid not in parts and pid not in sale_parts:
+                errors.append(f"{kw.keyword_line}: fluid part {pid} is neither a *PART nor "
+                              "an *ALE_STRUCTURED_MESH part")
+                continue
             sec = sections.get(parts[pid].secid) if pid in parts else None
             if sec is not None and not (isinstance(sec, SectionSolid)
                                         and sec.elform in (5, 6, 7, 11, 12)):

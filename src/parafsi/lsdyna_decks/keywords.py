@@ -40,6 +40,7 @@ __all__ = [
     "ControlShell",
     "ControlTermination",
     "ControlTimestep",
+    "DampingPartStiffness",
     "DatabaseBinaryD3dump",
     "DatabaseBinaryD3part",
     "DatabaseBinaryD3plot",
@@ -1097,6 +1098,18 @@ class _LoadBody(Keyword):
     yc: float | None = None
     zc: float | None = None
     cid: int | None = None
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class DampingPartStiffness(Keyword):
+    """*DAMPING_PART_STIFFNESS: PID COEF; COEF > 0 is the unitless stiffness-weighted
+    (Rayleigh) damping of an explicit run, 0.01-0.25 recommended (PyDyna
+    ``damping/damping_part_stiffness.py``)."""
+
+    keyword: ClassVar[str] = "*DAMPING_PART_STIFFNESS"
+    cards: ClassVar = (Card((_i("pid", ref="part"), _f("coef"))),)
+    pid: int
+    coef: float
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)

@@ -23,7 +23,7 @@ import csv
 import io
 import os
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -64,6 +64,9 @@ class CaseDeck:
     cost : dict
         The cost preview (:func:`~.cost.estimate_cost`: time step, cycles, cells x cycles,
         memory), also in case.json under ``deck.cost``.
+    air_mesh : dict
+        The deck's ``air_mesh`` entry: ``kind`` (explicit or structured), cells, and
+        ``bytes_by_choice`` (air-mesh size for both choices).
     """
 
     case_id: str
@@ -75,6 +78,7 @@ class CaseDeck:
     size_bytes: int
     report: CheckReport
     cost: dict[str, Any]
+    air_mesh: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True, slots=True)
@@ -159,7 +163,8 @@ def write_case_deck(cfg, directory: str | os.PathLike, *, structure=None, air_bo
     return CaseDeck(case_id=cfg.case_id, kind=cfg.case.kind, directory=d, files=files,
                     checksum=rendered.checksum, long_format=rendered.long_format,
                     size_bytes=rendered.size_bytes(), report=report,
-                    cost=dict(deck.info["cost"]))
+                    cost=dict(deck.info["cost"]),
+                    air_mesh=dict(deck.info.get("air_mesh", {})))
 
 
 #: Cost-preview columns of manifest.csv (after the swept keys), from ``deck.cost``.

@@ -39,6 +39,7 @@ __all__ = ["COARSE_OVERRIDES", "STAGES", "DemoResult", "DemoSettings", "DropResu
 COARSE_OVERRIDES: Mapping[str, float] = {
     "mesh.canopy_element_size_m": 0.15,
     "air_box.core_cell_size_m": 0.2,
+    "air_box.fold_cell_size_m": 0.0,
     "air_box.upstream_d0": 0.5,
     "air_box.downstream_d0": 1.0,
     "air_box.lateral_d0": 0.5,
@@ -46,7 +47,7 @@ COARSE_OVERRIDES: Mapping[str, float] = {
 #: The stages in order (each reports its own progress).
 STAGES = ("mesh", "decks", "solve", "post", "fit", "predict", "report")
 #: Canopy parts drawn in the preview (the CLI's parafsi mesh uses the same).
-_CANOPY_PARTS = ("disk", "band", "tapes")
+_CANOPY_PARTS = ("disk", "band", "tapes", "ring_tapes")
 
 StageProgress = Callable[[str, int, int], None]
 

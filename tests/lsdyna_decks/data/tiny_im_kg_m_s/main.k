@@ -90,17 +90,38 @@ $#     vol      iner       cid        ca    offset     rrcon     srcon     trcon
 $#     mid        ro         e      lcid        f0    tmaxf0     tramp     iread
          4     1140.      2.e9
 *PART
-radial tapes across the gap (cable)
+radial seam tapes from skirt to vent (cable)
 $#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
          3         3         3
 *SECTION_BEAM
 $#   secid    elform      shrf   qr/irid       cst     scoor       nsm     naupd
          3         6
 $#     vol      iner       cid        ca    offset     rrcon     srcon     trcon
-                                   4.e-6        0.
+                                 2.54e-5        0.
 *MAT_CABLE_DISCRETE_BEAM
 $#     mid        ro         e      lcid        f0    tmaxf0     tramp     iread
-         3     1140.      2.e9
+         3 393.70079 3.67766e8
+*PART
+ring tapes: vent band + disk edge + band top + skirt (cable)
+$#     pid     secid       mid     eosid      hgid      grav    adpopt      tmid
+        10        10        10
+*SECTION_BEAM
+$#   secid    elform      shrf   qr/irid       cst     scoor       nsm     naupd
+        10         6
+$#     vol      iner       cid        ca    offset     rrcon     srcon     trcon
+                                 2.54e-5        0.
+*MAT_CABLE_DISCRETE_BEAM
+$#     mid        ro         e      lcid        f0    tmaxf0     tramp     iread
+        10 393.70079 3.67766e8
+*DAMPING_PART_STIFFNESS
+$#     pid      coef
+         4       0.1
+*DAMPING_PART_STIFFNESS
+$#     pid      coef
+         3       0.1
+*DAMPING_PART_STIFFNESS
+$#     pid      coef
+        10       0.1
 *HOURGLASS
 $#    hgid       ihq        qm       ibq        q1        q2    qb/vdc        qw
          6         1     1.e-6
@@ -151,13 +172,20 @@ $#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
 $#                a1                  o1
                   0. 1.0000000000000e+00
  1.0000000000000e+01 1.0000000000000e+00
+*DEFINE_CURVE_TITLE
+cloth leakage 100 cfm/ft2 at 124.54 Pa: velocity vs pressure difference
+$#    lcid      sidr       sfa       sfo      offa      offo    dattyp     lcint
+        13
+$#                a1                  o1
+                  0.                  0.
+ 2.0040020000000e+03 8.1743457202505e+00
 *CONSTRAINED_LAGRANGE_IN_SOLID
 $# lstrsid    alesid  lstrstyp   alestyp     nquad     ctype     direc     mcoup
          1         6         0         1         2         4         2         0
 $#   start       end      pfac      fric    frcmin      norm   normtyp      damp
         0.                 0.1                 0.3
 $#       k      hmin      hmax     ileak     pleak   lcidpor     nvent  blockage
-                                       2       0.1
+                                       2       0.1        13
 $#  iboxid   ipenchk   intforc   ialesof    lagmul    pfacmm      thkf
                    1
 *CONTACT_AUTOMATIC_SINGLE_SURFACE
