@@ -94,7 +94,8 @@ def _generate(files):
     rng = random.Random(SEED)
     heavy_left = VALID_HEAVY
     small = ["--set", "mesh.canopy_element_size_m=0.2", "--set", "air_box.core_cell_size_m=0.2",
-             "--set", "air_box.max_cell_size_m=0.6", "--set", "lines.elements_per_line=2"]
+             "--set", "air_box.max_cell_size_m=0.6",
+             "--set", "air_box.fold_cell_size_m=0", "--set", "lines.elements_per_line=2"]
     bad_files = [files[k] for k in ("nonutf8.toml", "empty.toml", "binary.bin", "adir",
                                     "missing")]
     cases = []

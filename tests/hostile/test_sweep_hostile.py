@@ -16,7 +16,8 @@ from parafsi.solvers._cases import stale_cases
 from ._cli import CASE, run_cli
 
 SMALL = ["--set", "mesh.canopy_element_size_m=0.2", "--set", "air_box.core_cell_size_m=0.2",
-         "--set", "air_box.max_cell_size_m=0.6", "--set", "lines.elements_per_line=2",
+         "--set", "air_box.max_cell_size_m=0.6",
+         "--set", "air_box.fold_cell_size_m=0", "--set", "lines.elements_per_line=2",
          "--set", "run.end_time_s=0.2", "--set", "run.d3plot_interval_s=0.1"]
 
 

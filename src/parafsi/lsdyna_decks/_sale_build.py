@@ -10,9 +10,11 @@ from numpy.typing import NDArray
 
 from .._exceptions import ParameterError
 from ..constants import GAMMA_AIR
+from ..meshing.model import PART_IDS
 from . import keywords as K
 from . import sale as S
 from . import tables as T
+from ._ids import AIR_FILE, IDS
 
 __all__ = ["SALE_IDS", "sale_air", "sale_fill_velocity", "sale_inflow_nodes", "sale_mesh",
            "sale_nonreflecting"]
@@ -26,8 +28,6 @@ AIR_GROUP = "air"
 def sale_air(b: Any) -> None:
     """Air material and EOS, the S-ALE multi-material group (no air *PART: the mesh part is
     generated with the mesh), and the air part set holding the mesh part."""
-    from .builders import IDS, PART_IDS
-
     fl = b.cfg.flow
     e0 = fl.pressure_pa / (GAMMA_AIR - 1.0)
     pid = PART_IDS["air"]
@@ -55,8 +55,6 @@ def _origin(b: Any) -> tuple[int | None, NDArray[np.float64]]:
 def sale_mesh(b: Any, next_eid: int) -> None:
     """Three control-point cards and *ALE_STRUCTURED_MESH in the air file; node and element
     ids start where the explicit mesh's would (NBID, EBID)."""
-    from .builders import AIR_FILE, PART_IDS
-
     box, us = b.box, b.us
     nid0, origin = _origin(b)
     counts = []
