@@ -1,0 +1,1 @@
+"""Structural inflation solver (see docs/solvers.md)."""
