@@ -416,8 +416,9 @@ class SolverSection(Section):
     executable: str | None = param(None, rule="optional_text",
                                    doc="LS-DYNA executable, used when the LSDYNA environment "
                                        "variable is not set (the variable takes precedence).")
-    ncpu: int = param(2, minimum=1, doc="ncpu= of run_local.sh (SMP threads or, with a "
-                                        "launcher, MPP ranks).")
+    ncpu: int = param(2, minimum=1, doc="run_local.sh and the lsdyna backend: SMP threads "
+                                        "(smp, ncpu=); for mpp/hybrid the ranks are the "
+                                        "launcher's (e.g. 'mpirun -np 2').")
     memory: str = param("200m", rule="text", doc="LS-DYNA memory= words, e.g. 200m.")
     memory2: str | None = param(None, rule="optional_text",
                                 doc="LS-DYNA memory2= words (MPP and hybrid: memory of every "
@@ -428,17 +429,18 @@ class SolverSection(Section):
                               "OpenMP threads, ncpu=-threads) or smp (one process, "
                               "ncpu=threads, no MPI launcher).")
     threads: int = param(1, minimum=1,
-                         doc="run_local.sh: OpenMP threads per rank (hybrid) or SMP threads "
-                             "(smp); the Slurm script uses hpc.cpus_per_task.")
+                         doc="run_local.sh, hybrid: OpenMP threads per rank (ncpu=-threads; "
+                             "smp uses ncpu threads); the Slurm script uses "
+                             "hpc.cpus_per_task.")
     release: str = param("R13.1", choices=LSDYNA_RELEASES,
                          doc="LS-DYNA release the deck targets: cards and fields it lacks "
                              "are left out or refused (docs/lsdyna_decks.md, release "
                              "table). R13.1: the oldest release a public ALE/airbag deck "
                              "was seen running on with every feature parafsi writes.")
     launcher: str | None = param(None, rule="optional_text",
-                                 doc="MPI launcher of run_local.sh for mpp/hybrid, e.g. "
-                                     "'mpirun -np 2'; default 'mpirun -np <ncpu>'. Not used "
-                                     "for smp.")
+                                 doc="MPI launcher of run_local.sh and the lsdyna backend for "
+                                     "mpp/hybrid, e.g. 'mpirun -np 2'; none: the MPP "
+                                     "executable starts as one rank. Not used for smp.")
     timestep_scale_factor: float = param(0.67, low=0.05, high=1.0,
                                          doc="TSSFAC, below the 0.9 default for ALE FSI "
                                              "(0.6-0.8; lsdyna_decks.md 2.1 and 3.4).")
