@@ -1,0 +1,382 @@
+"""Control-volume air model of the canopy (not FSI: one uniform internal pressure).
+
+The air the deck describes (MAT_NULL density, the ideal-gas EOS's ambient pressure and
+gamma, the inflow velocity its prescribed-motion curves impose on the air box, the cloth
+leakage curve LCIDPOR of *CONSTRAINED_LAGRANGE_IN_SOLID) drives one control volume: the
+space inside the canopy, closed across its four cloth edges.
+
+* **Geometry, from the current mesh.** The canopy's boundary edges form four loops: vent
+  and disk edge (disk part, the vent nearer the axis in the reference geometry), band top
+  and skirt (band part, the skirt farther from the apex). Each loop is closed by a fan to
+  its centroid; the enclosed volume is the divergence-theorem volume of the disk closed by
+  its two fans plus that of the band closed by its two, plus the gap slab between them
+  (mean of the two fan areas times the distance of their centroids). Mouth and vent areas
+  are the fans' area vectors, the gap's flow area the mean loop perimeter times that
+  distance (the open lateral band of the gap).
+* **Mass balance.** ``dm/dt = m_in - m_vent - m_gap - m_cloth``. Inflow through the mouth
+  from the total pressure of the relative flow, ``m_in = C_mouth A_m rho sqrt(2 (p_t - p_i))``
+  (``A_m`` the mouth area projected on the relative flow; at ``p_i = p_inf`` this is the
+  ram-air ``rho V A_m``; reversed when ``p_i > p_t``); vent and gap as orifices into the
+  wake, ``C_d A sqrt(2 rho_i (p_i - p_wake))``; the cloth's permeability from the deck's
+  leakage curve ``u(dp)`` (LCIDPOR) on every triangle's pressure difference,
+  ``m_cloth = sum rho_i u(dp) A``.
+  The balance is integrated with backward Euler (stiff when the volume is small: the folded
+  canopy's relaxation time is below a microsecond), solved for the new mass by ``brentq``.
+* **Pressure.** Uniform inside, isentropic from the ambient state:
+  ``p_i = p_inf (rho_i / rho_inf)^gamma``, ``rho_i = m / V``.
+* **Outside.** ``p_ext = p_inf + q Cp``: in the wake (an outward normal with a component
+  along the relative flow) ``Cp = Cp_base``; facing the flow, ``Cp = Cp_stag (n . w)^2``
+  (Newtonian impact). ``q = rho |w|^2 / 2`` with ``w`` the air's velocity relative to the
+  canopy (the deck's inflow for infinite mass, minus the canopy's mean velocity).
+
+Coefficients (:class:`AirSettings`): mouth 1.0 (the ideal ram-air inflow), vent and gap
+0.61 (sharp-edged orifice, Idelchik *Handbook of Hydraulic Resistance* ch. 4), base
+pressure -0.45 (separated wake of a cup or disc facing the flow: Hoerner, *Fluid-Dynamic
+Drag* ch. 3, -0.4 to -0.5), stagnation 1.0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import brentq
+
+from ..._exceptions import ParafsiError
+
+__all__ = ["AirModel", "AirSettings", "AirState", "CanopyAirGeometry", "canopy_geometry"]
+
+
+class AirModelError(ParafsiError, ValueError):
+    """The canopy mesh does not have the edges the control-volume model needs."""
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class AirSettings:
+    """Coefficients of the control-volume model (sources in the module docstring).
+
+    Parameters
+    ----------
+    mouth_discharge : float, default: 1.0
+        C of the mouth inflow.
+    vent_discharge, gap_discharge : float, default: 0.61
+        Orifice discharge coefficients.
+    base_pressure_coefficient : float, default: -0.45
+        Cp of the wake side.
+    stagnation_pressure_coefficient : float, default: 1.0
+        Cp of an outer face normal to the flow.
+    """
+
+    mouth_discharge: float = 1.0
+    vent_discharge: float = 0.61
+    gap_discharge: float = 0.61
+    base_pressure_coefficient: float = -0.45
+    stagnation_pressure_coefficient: float = 1.0
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class CanopyAirGeometry:
+    """The canopy triangles and their four edge loops (node indices).
+
+    Parameters
+    ----------
+    tri : ndarray (m, 3)
+        Canopy triangles, oriented with outward normals (away from the enclosed air).
+    disk, band : ndarray (m,) bool
+        Which triangles belong to the disk and to the band.
+    vent, disk_edge, band_top, skirt : ndarray (k, 2)
+        Directed boundary edges of each loop (as in their triangles).
+    """
+
+    tri: NDArray[np.int64]
+    disk: NDArray[np.bool_]
+    band: NDArray[np.bool_]
+    vent: NDArray[np.int64]
+    disk_edge: NDArray[np.int64]
+    band_top: NDArray[np.int64]
+    skirt: NDArray[np.int64]
+
+
+def _loops(tri: NDArray[np.int64]) -> list[NDArray[np.int64]]:
+    edges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
+    key = np.sort(edges, axis=1)
+    _, inv, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    boundary = edges[counts[inv.ravel()] == 1]
+    nxt = {int(a): int(b) for a, b in boundary}
+    loops, seen = [], set()
+    for a, _ in boundary:
+        a = int(a)
+        if a in seen:
+            continue
+        loop, cur = [], a
+        while cur not in seen:
+            seen.add(cur)
+            loop.append((cur, nxt[cur]))
+            cur = nxt[cur]
+        loops.append(np.array(loop, dtype=np.int64))
+    return loops
+
+
+def _closed_volume(x, tri, loops) -> float:
+    a, b, c = x[tri[:, 0]], x[tri[:, 1]], x[tri[:, 2]]
+    v = float(np.sum(a * np.cross(b, c))) / 6.0
+    for lp in loops:
+        cen = x[lp[:, 0]].mean(axis=0)
+        p, q = x[lp[:, 1]], x[lp[:, 0]]         # fan triangle (centre, b, a)
+        v += float(np.sum(cen * np.cross(p, q))) / 6.0
+    return v
+
+
+def canopy_geometry(reference: NDArray, tri: NDArray[np.int64], part: NDArray[np.int64], *,
+                    disk_part: int, band_part: int) -> CanopyAirGeometry:
+    """Find the four cloth edges and orient the triangles outward.
+
+    Parameters
+    ----------
+    reference : ndarray (n, 3)
+        Reference (constructed) node positions in the deck frame: canopy axis +Z from the
+        confluence point to the apex [m]; outward is toward the apex for the disk and away
+        from the axis for the band.
+    tri : ndarray (m, 3)
+        Membrane triangles.
+    part : ndarray (m,)
+        Their part ids.
+    disk_part, band_part : int
+        Part ids of disk and band.
+
+    Raises
+    ------
+    AirModelError
+        The disk or the band does not have exactly two edge loops.
+    """
+    tri = tri.copy()
+    disk = part == disk_part
+    band = part == band_part
+    out = {}
+    for name, mask in (("disk", disk), ("band", band)):
+        loops = _loops(tri[mask])
+        if len(loops) != 2:
+            raise AirModelError(f"The control-volume air model needs the {name} to have two "
+                                f"edge loops (a DGB's cloth); part "
+                                f"{disk_part if name == 'disk' else band_part} has "
+                                f"{len(loops)}.")
+        sub = tri[mask]
+        a, b, c = reference[sub[:, 0]], reference[sub[:, 1]], reference[sub[:, 2]]
+        nrm = np.cross(b - a, c - a)
+        # outward: the disk's normals toward the apex (+Z), the band's away from the axis
+        cen = (a + b + c) / 3.0
+        out_dir = (np.array([0.0, 0.0, 1.0]) if name == "disk"
+                   else np.column_stack([cen[:, 0], cen[:, 1], np.zeros(len(cen))]))
+        if float(np.sum(nrm * out_dir)) < 0:
+            tri[mask] = sub[:, [0, 2, 1]]
+            loops = _loops(tri[mask])
+        if name == "disk":
+            r = [np.hypot(*reference[lp[:, 0], :2].T).mean() for lp in loops]
+            out["vent"], out["disk_edge"] = (loops[0], loops[1]) if r[0] < r[1] else (
+                loops[1], loops[0])
+        else:
+            z = [reference[lp[:, 0], 2].mean() for lp in loops]
+            out["band_top"], out["skirt"] = (loops[0], loops[1]) if z[0] > z[1] else (
+                loops[1], loops[0])
+    return CanopyAirGeometry(tri=tri, disk=disk, band=band, **out)
+
+
+@numba.njit(cache=True)
+def _surface(x, tri, normals, areas):
+    for k in range(tri.shape[0]):
+        a, b, c = tri[k, 0], tri[k, 1], tri[k, 2]
+        ux, uy, uz = x[b, 0] - x[a, 0], x[b, 1] - x[a, 1], x[b, 2] - x[a, 2]
+        vx, vy, vz = x[c, 0] - x[a, 0], x[c, 1] - x[a, 1], x[c, 2] - x[a, 2]
+        nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+        area = 0.5 * math.sqrt(nx * nx + ny * ny + nz * nz)
+        areas[k] = area
+        if area > 0.0:
+            normals[k, 0], normals[k, 1], normals[k, 2] = (nx / (2 * area), ny / (2 * area),
+                                                           nz / (2 * area))
+
+
+@numba.njit(cache=True)
+def _apply_pressure(tri, normals, areas, dp, force):
+    for k in range(tri.shape[0]):
+        s = dp[k] * areas[k] / 3.0
+        for a in range(3):
+            i = tri[k, a]
+            force[i, 0] += s * normals[k, 0]
+            force[i, 1] += s * normals[k, 1]
+            force[i, 2] += s * normals[k, 2]
+
+
+@dataclass(slots=True)
+class AirState:
+    """The control volume at the last evaluation.
+
+    Parameters
+    ----------
+    time_s : float
+    mass_kg, volume_m3, pressure_pa : float
+        Air mass, enclosed volume and internal pressure.
+    mouth_area_m2, vent_area_m2, gap_area_m2 : float
+        Current opening areas (mouth: projected on the relative flow).
+    inflow_kg_s, outflow_kg_s : float
+        Mouth inflow; vent + gap + cloth outflow.
+    relative_speed_m_s : float
+        Speed of the air relative to the canopy.
+    force_n : ndarray (3,)
+        Resultant pressure force on the canopy.
+    """
+
+    time_s: float = 0.0
+    mass_kg: float = 0.0
+    volume_m3: float = 0.0
+    pressure_pa: float = 0.0
+    mouth_area_m2: float = 0.0
+    vent_area_m2: float = 0.0
+    gap_area_m2: float = 0.0
+    inflow_kg_s: float = 0.0
+    outflow_kg_s: float = 0.0
+    relative_speed_m_s: float = 0.0
+    force_n: NDArray = None  # type: ignore[assignment]
+
+
+class AirModel:
+    """The control volume as an external load of the :class:`~._solver.Integrator`.
+
+    Parameters
+    ----------
+    geometry : CanopyAirGeometry
+    mass_kg : ndarray (n,)
+        Nodal masses (the canopy's mean velocity is mass-weighted).
+    density_kg_m3, pressure_pa, gamma : float
+        Ambient air.
+    air_velocity : callable
+        ``air_velocity(t) -> (3,)`` velocity of the undisturbed air [m/s].
+    leakage : tuple of ndarray, optional
+        ``(pressure difference [Pa], velocity [m/s])`` of the cloth leakage curve.
+    settings : AirSettings, optional
+    """
+
+    def __init__(self, geometry: CanopyAirGeometry, mass_kg: NDArray, *, density_kg_m3: float,
+                 pressure_pa: float, gamma: float, air_velocity, leakage=None,
+                 settings: AirSettings | None = None) -> None:
+        self.g = geometry
+        self.rho, self.p0, self.gamma = float(density_kg_m3), float(pressure_pa), float(gamma)
+        self.air_velocity = air_velocity
+        self.leakage = leakage
+        self.s = settings or AirSettings()
+        nodes = np.unique(geometry.tri)
+        self.nodes = nodes
+        self.node_mass = mass_kg[nodes]
+        m = len(geometry.tri)
+        self.normals = np.zeros((m, 3))
+        self.areas = np.zeros(m)
+        self.dp = np.zeros(m)
+        self.state = AirState(force_n=np.zeros(3))
+        self._t_prev: float | None = None
+        self.mass: float | None = None
+
+    def volume(self, x: NDArray) -> float:
+        """Enclosed volume of the current mesh [m3] (module docstring).
+
+        Parameters
+        ----------
+        x : ndarray (n, 3)
+            Node positions [m].
+        """
+        g = self.g
+        v = (abs(_closed_volume(x, g.tri[g.disk], [g.vent, g.disk_edge]))
+             + abs(_closed_volume(x, g.tri[g.band], [g.band_top, g.skirt])))
+        a1, c1 = self._fan(x, g.disk_edge)
+        a2, c2 = self._fan(x, g.band_top)
+        return v + 0.5 * (np.linalg.norm(a1) + np.linalg.norm(a2)) * float(
+            np.linalg.norm(c1 - c2))
+
+    @staticmethod
+    def _fan(x, loop):
+        cen = x[loop[:, 0]].mean(axis=0)
+        a, b = x[loop[:, 0]] - cen, x[loop[:, 1]] - cen
+        return 0.5 * np.cross(a, b).sum(axis=0), cen
+
+    @staticmethod
+    def _perimeter(x, loop) -> float:
+        return float(np.linalg.norm(x[loop[:, 1]] - x[loop[:, 0]], axis=1).sum())
+
+    def _leak_velocity(self, dp: NDArray) -> NDArray:
+        if self.leakage is None:
+            return np.zeros_like(dp)
+        p, u = self.leakage
+        return np.sign(dp) * np.interp(np.abs(dp), p, u)
+
+    def __call__(self, x: NDArray, v: NDArray, t: float, force: NDArray) -> None:
+        g, s = self.g, self.s
+        vol = self.volume(x)
+        if self.mass is None:
+            self.mass = self.rho * vol
+        dt = 0.0 if self._t_prev is None else t - self._t_prev
+        self._t_prev = t
+        w = np.asarray(self.air_velocity(t), float) - (
+            self.node_mass @ v[self.nodes]) / self.node_mass.sum()
+        speed = float(np.linalg.norm(w))
+        wdir = w / speed if speed > 0 else np.array([0.0, 0.0, 1.0])
+        q = 0.5 * self.rho * speed * speed
+        if not vol > 0:
+            raise AirModelError(f"The canopy's enclosed volume is {vol} m3 at t = {t:.6g} s.")
+        p_wake = self.p0 + q * s.base_pressure_coefficient
+        p_total = self.p0 + q
+        # openings
+        a_skirt, _ = self._fan(x, g.skirt)
+        a_vent, _ = self._fan(x, g.vent)
+        _, c_de = self._fan(x, g.disk_edge)
+        _, c_bt = self._fan(x, g.band_top)
+        # a fan's area vector (edges as in their outward triangles) points into the
+        # volume: the mouth takes the flow that enters along it
+        mouth = max(float(a_skirt @ wdir), 0.0)
+        vent = float(np.linalg.norm(a_vent))
+        gap = 0.5 * (self._perimeter(x, g.disk_edge) + self._perimeter(x, g.band_top)) * float(
+            np.linalg.norm(c_de - c_bt))
+        # cloth: outward normals; external Cp by the face's orientation to the flow
+        _surface(x, g.tri, self.normals, self.areas)
+        cosw = self.normals @ wdir
+        cp = np.where(cosw >= 0.0, s.base_pressure_coefficient,
+                      s.stagnation_pressure_coefficient * cosw * cosw)
+        p_ext = self.p0 + q * cp
+        orifice_area = s.vent_discharge * vent + s.gap_discharge * gap
+
+        def flows(mass: float) -> tuple[float, float, float]:
+            rho_i = mass / vol
+            p_i = self.p0 * (rho_i / self.rho) ** self.gamma
+            dpt = p_total - p_i
+            m_in = s.mouth_discharge * mouth * math.copysign(
+                math.sqrt(2.0 * (self.rho if dpt > 0 else rho_i) * abs(dpt)), dpt)
+            dpo = p_i - p_wake
+            m_out = orifice_area * math.copysign(
+                math.sqrt(2.0 * (rho_i if dpo > 0 else self.rho) * abs(dpo)), dpo)
+            u = self._leak_velocity(p_i - p_ext)
+            m_cloth = float(np.sum(np.where(u > 0, rho_i, self.rho) * u * self.areas))
+            return m_in, m_out + m_cloth, p_i
+
+        if dt > 0:
+            # backward Euler on the air mass (the balance is stiff in a small volume):
+            # g(m) = m - m_old - dt (in - out)(m) increases with m, one root
+            m_old = self.mass
+
+            def resid(mass: float) -> float:
+                m_in, m_out, _ = flows(mass)
+                return mass - m_old - dt * (m_in - m_out)
+            lo, hi = 1e-9 * m_old, m_old
+            while resid(hi) < 0:
+                hi *= 2.0
+            while resid(lo) > 0 and lo > 1e-300:
+                lo *= 1e-3
+            self.mass = brentq(resid, lo, hi, xtol=1e-14 * m_old, rtol=1e-13)
+        m_in, m_out, p_i = flows(self.mass)
+        self.dp[:] = p_i - p_ext
+        _apply_pressure(g.tri, self.normals, self.areas, self.dp, force)
+        st = self.state
+        st.time_s, st.mass_kg, st.volume_m3, st.pressure_pa = t, self.mass, vol, p_i
+        st.mouth_area_m2, st.vent_area_m2, st.gap_area_m2 = mouth, vent, gap
+        st.inflow_kg_s, st.outflow_kg_s = m_in, m_out
+        st.relative_speed_m_s = speed
+        st.force_n = (self.dp * self.areas) @ self.normals
