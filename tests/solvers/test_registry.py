@@ -11,7 +11,8 @@ from tests.solvers._helpers import deck_dir, sweep_dir
 
 
 def test_registered_backends():
-    assert sorted(BACKENDS) == ["embedded", "lsdyna", "slurm"]
+    assert sorted(BACKENDS) == ["embedded", "lsdyna", "slurm", "structural"]
+    assert BACKENDS["structural"].source == "structural"
     assert BACKENDS["embedded"].source == "embedded"
     assert BACKENDS["lsdyna"].source == BACKENDS["slurm"].source == "lsdyna"
     assert get_backend("embedded") is BACKENDS["embedded"]
@@ -19,7 +20,7 @@ def test_registered_backends():
 
 def test_unknown_backend_lists_the_choices(tmp_path):
     with pytest.raises(ParameterError, match=r"Unknown solver backend 'fluent'\. Choose one "
-                                             r"of: embedded, lsdyna, slurm\."):
+                                             r"of: embedded, lsdyna, slurm, structural\."):
         solve(tmp_path, backend="fluent")
 
 

@@ -371,7 +371,10 @@ def _read_lsdyna(run_dir: Path, files: dict[str, list[Path]], case, doc: dict,
         warnings.warn(f"{run_dir.name}: {note}", stacklevel=3)
     return RunResult(
         run_dir=run_dir, case_id=case.case_id if case else run_dir.name, case=case,
-        parameters=_flat(case) if case else {}, source="lsdyna", status=st, message=msg,
+        parameters=_flat(case) if case else {},
+        # LS-DYNA's layouts written by parafsi's structural solver (solvers.structural)
+        source="structural" if (run_dir / "structural_run.json").is_file() else "lsdyna",
+        status=st, message=msg,
         time_s=np.asarray(base, dtype=float), series=series, force_source=force_source,
         unit_system=units.name, unit_system_source=units_source,
         axis=(float(ax[0]), float(ax[1]), float(ax[2])), moment_reference=moment_reference,

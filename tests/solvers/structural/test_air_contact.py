@@ -55,8 +55,9 @@ def test_volume_and_openings_of_a_faceted_canopy():
     st = air.state
     assert st.mouth_area_m2 == pytest.approx(polygon_area(R), rel=1e-12)
     assert st.vent_area_m2 == pytest.approx(polygon_area(RV), rel=1e-12)
-    perimeter = 2 * N * R * math.sin(math.pi / N)
-    assert st.gap_area_m2 == pytest.approx(perimeter * GAP, rel=1e-12)
+    # the open band: circle perimeters of the two edges' areas times their distance
+    assert st.gap_area_m2 == pytest.approx(2 * math.sqrt(math.pi * polygon_area(R)) * GAP,
+                                           rel=1e-12)
     # ambient inside: the ram-air inflow rho V A and the wake suction on the disk
     q = 0.5 * 1.225 * 100.0
     assert st.inflow_kg_s == pytest.approx(1.225 * 10.0 * polygon_area(R), rel=1e-9)
@@ -79,7 +80,7 @@ def test_mass_balance_reaches_the_orifice_equilibrium():
         t += 2e-4
     q = 0.5 * rho * v * v
     am, ao = polygon_area(R), s.vent_discharge * polygon_area(RV) + s.gap_discharge * (
-        2 * N * R * math.sin(math.pi / N) * GAP)
+        2 * math.sqrt(math.pi * polygon_area(R)) * GAP)
 
     def balance(pi):
         rho_i = rho * (pi / p0) ** (1 / gam)

@@ -11,8 +11,9 @@ space inside the canopy, closed across its four cloth edges.
   its centroid; the enclosed volume is the divergence-theorem volume of the disk closed by
   its two fans plus that of the band closed by its two, plus the gap slab between them
   (mean of the two fan areas times the distance of their centroids). Mouth and vent areas
-  are the fans' area vectors, the gap's flow area the mean loop perimeter times that
-  distance (the open lateral band of the gap).
+  are the fans' area vectors, the gap's flow area the mean perimeter of the circles of the
+  two edges' current fan areas times that distance (the open lateral band of the gap: a
+  folded edge encloses no area, so a folded gap is closed).
 * **Mass balance.** ``dm/dt = m_in - m_vent - m_gap - m_cloth``. Inflow through the mouth
   from the total pressure of the relative flow, ``m_in = C_mouth A_m rho sqrt(2 (p_t - p_i))``
   (``A_m`` the mouth area projected on the relative flow; at ``p_i = p_inf`` this is the
@@ -334,7 +335,11 @@ class AirModel:
         # volume: the mouth takes the flow that enters along it
         mouth = max(float(a_skirt @ wdir), 0.0)
         vent = float(np.linalg.norm(a_vent))
-        gap = 0.5 * (self._perimeter(x, g.disk_edge) + self._perimeter(x, g.band_top)) * float(
+        # the gap's open band: the perimeter of the circle of each edge's current fan area
+        # (a folded, closed edge has no open gap) times the distance of the two edges
+        a_de = float(np.linalg.norm(self._fan(x, g.disk_edge)[0]))
+        a_bt = float(np.linalg.norm(self._fan(x, g.band_top)[0]))
+        gap = (math.sqrt(math.pi * a_de) + math.sqrt(math.pi * a_bt)) * float(
             np.linalg.norm(c_de - c_bt))
         # cloth: outward normals; external Cp by the face's orientation to the flow
         _surface(x, g.tri, self.normals, self.areas)

@@ -46,8 +46,8 @@ from ...lsdyna_decks import tables as T
 from ...lsdyna_decks.parse import ParsedDeck, field_value, parse_deck
 from ...lsdyna_decks.units import UnitSystem, unit_system
 
-__all__ = ["AIR_KEYWORDS", "Cables", "DeckModelError", "Membranes", "OutputRequests",
-           "RigidBody", "StructuralModel", "model_from_parsed", "read_model"]
+__all__ = ["AIR_KEYWORDS", "AirConditions", "Cables", "DeckModelError", "Membranes",
+           "OutputRequests", "RigidBody", "StructuralModel", "model_from_parsed", "read_model"]
 
 
 class DeckModelError(ParafsiError, ValueError):
@@ -194,6 +194,45 @@ class OutputRequests:
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
+class AirConditions:
+    """The deck's air as the control-volume model needs it, SI.
+
+    Parameters
+    ----------
+    density_kg_m3 : float
+        MAT_NULL RO of the air part.
+    pressure_pa : float
+        Ambient pressure of the ideal-gas EOS, ``C4 E0 / V0`` (C0 = C1 = 0).
+    gamma : float
+        ``C4 + 1``.
+    velocity : tuple
+        ``(dof axis 0-2, times_s, velocity_m_s)`` of each *BOUNDARY_PRESCRIBED_MOTION_SET on
+        the air (VAD 0, curve x SF): the undisturbed air's velocity (empty: air at rest).
+    leakage : tuple or None
+        ``(pressure difference [Pa], velocity [m/s])`` of the coupling's LCIDPOR curve.
+    """
+
+    density_kg_m3: float
+    pressure_pa: float
+    gamma: float
+    velocity: tuple = ()
+    leakage: tuple | None = None
+
+    def air_velocity(self, t: float) -> NDArray[np.float64]:
+        """Velocity of the undisturbed air at ``t`` [m/s].
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        """
+        out = np.zeros(3)
+        for axis, times, vel in self.velocity:
+            out[axis] += float(np.interp(t, times, vel))
+        return out
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
 class StructuralModel:
     """Everything the explicit integration needs, SI, 0-based node indices.
 
@@ -244,6 +283,10 @@ class StructuralModel:
         Keywords read but not integrated (the air and the coupling).
     title : str
         *TITLE.
+    air : AirConditions or None
+        The deck's air (None: the deck has no MAT_NULL air part).
+    disk_part, band_part : int or None
+        The fabric part nearer the apex (disk) and the other (band), for the air model.
     """
 
     node_ids: NDArray[np.int64]
@@ -272,6 +315,9 @@ class StructuralModel:
     outputs: OutputRequests
     ignored: tuple[str, ...] = ()
     title: str = ""
+    air: AirConditions | None = None
+    disk_part: int | None = None
+    band_part: int | None = None
 
     @property
     def n_nodes(self) -> int:
@@ -670,6 +716,7 @@ def model_from_parsed(parsed: ParsedDeck, *, units: str | None = None,
         for j, name_ in enumerate(("dofx", "dofy", "dofz")):
             if getattr(spc, name_) == 1:
                 fixed[idx, j] = True
+    air_velocity = []
     for pm in by(K.BoundaryPrescribedMotionSet):
         ids = node_sets.get(pm.nsid)
         if ids is None:
@@ -679,6 +726,12 @@ def model_from_parsed(parsed: ParsedDeck, *, units: str | None = None,
             raise DeckModelError(f"{where}: *BOUNDARY_PRESCRIBED_MOTION_SET on structure nodes "
                                  f"(set {pm.nsid}) is not modelled; the decks prescribe the "
                                  "air's inflow only.")
+        if (pm.vad or 0) != 0 or pm.dof not in (1, 2, 3):
+            raise DeckModelError(f"{where}: *BOUNDARY_PRESCRIBED_MOTION_SET on the air: only "
+                                 f"velocities (VAD 0) along x/y/z (DOF 1-3) are modelled; got "
+                                 f"DOF {pm.dof}, VAD {pm.vad}.")
+        t_c, v_c = _curve(curves, pm.lcid, where, us, "velocity")
+        air_velocity.append((pm.dof - 1, t_c, v_c * field_value(pm, "sf")))
 
     # --- body forces ---------------------------------------------------------------------
     lbp = by(K.LoadBodyParts)
@@ -755,6 +808,31 @@ def model_from_parsed(parsed: ParsedDeck, *, units: str | None = None,
         nodout_s=dt(K.DatabaseNodout), history_beams=history_beams,
         section_beams=section_beams, section_nodes=section_nodes, history_nodes=history_nodes)
     ignored = tuple(sorted({k.keyword_line for k in kws if type(k) in AIR_KEYWORDS}))
+    air = None
+    nulls = [mats[parts[p].mid] for p in sorted(air_parts)]
+    eos = by(K.EosLinearPolynomial)
+    if nulls and eos:
+        e = eos[0]
+        if any(getattr(e, c) for c in ("c0", "c1", "c2", "c3", "c6")) or not e.c4:
+            raise DeckModelError(f"{where}: *EOS_LINEAR_POLYNOMIAL {e.eosid} is not an ideal "
+                                 "gas (C0 = C1 = C2 = C3 = C6 = 0, C4 = C5 = gamma - 1).")
+        leak = None
+        clis = by(K.ConstrainedLagrangeInSolid)
+        if clis and clis[0].lcidpor:
+            dp, u = _curve(curves, clis[0].lcidpor, where, us, "velocity")
+            # abscissa: pressure difference (the curve's time axis read as a pressure)
+            c = curves[clis[0].lcidpor]
+            dp = _si(us, (c.a1 + (c.offa or 0.0)) * field_value(c, "sfa"), "pressure")
+            leak = (dp, u)
+        air = AirConditions(
+            density_kg_m3=float(_si(us, nulls[0].ro, "density")),
+            pressure_pa=float(_si(us, e.c4 * e.e0 / (e.v0 or 1.0), "pressure")),
+            gamma=1.0 + float(e.c4), velocity=tuple(air_velocity), leakage=leak)
+    fabric_parts = [int(p) for p in np.unique(q_pid)]
+    disk_part = band_part = None
+    if len(fabric_parts) == 2:
+        zc = [xref[q_nodes[q_pid == p]].reshape(-1, 3)[:, 2].mean() for p in fabric_parts]
+        disk_part, band_part = (fabric_parts if zc[0] > zc[1] else fabric_parts[::-1])
     s_mask = fabric_mask | rigid_mask
     titles = by(T.Title)
     return StructuralModel(
@@ -768,4 +846,5 @@ def model_from_parsed(parsed: ParsedDeck, *, units: str | None = None,
         shell_element_ids=sh_eid[s_mask], shell_parts=sh_pid[s_mask],
         parts={int(p): parts[p].heading.strip() for p in parts if p not in air_parts},
         units=us, outputs=outputs, ignored=ignored,
-        title=titles[0].title.strip() if titles else "")
+        title=titles[0].title.strip() if titles else "", air=air, disk_part=disk_part,
+        band_part=band_part)
