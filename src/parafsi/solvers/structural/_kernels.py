@@ -203,18 +203,23 @@ def cable_forces(x, v, nodes, ea, l0, beta, force, tension_out):
 
 
 @numba.njit(cache=True)
-def stable_time_step(x, quads, quad_speed, tri, tri_speed, cable_nodes, cable_k, mass):
+def stable_time_step(x, quads, quad_speed, tri, tri_speed, cable_nodes, cable_k, mass,
+                     ref, quad_taut, tri_taut):
     """LS-DYNA's element time steps on the current geometry (before TSSFAC) [s].
 
     Returns ``(shell, triangle, cable)``: the deck's shells (quad ``A / longest side``,
     triangle ``2 A / longest side``, over the wave speed ``sqrt(E / (rho (1 - nu^2)))``),
     the split triangles the solver integrates (``2 A / longest side``), and the cables as
-    discrete elements ``sqrt(2 m1 m2 / (k (m1 + m2)))``, ``k = EA / l0``.
+    discrete elements ``sqrt(2 m1 m2 / (k (m1 + m2)))``, ``k = EA / l0``. A shell or
+    triangle that carries no stress (``*_taut`` False: slack cloth) is measured on the
+    reference geometry ``ref`` instead: it has no stiffness in its current shape, which may
+    be crumpled to zero area.
     """
     big = 1e30
     dt_shell = big
     for k in range(quads.shape[0]):
         a, b, c, d = quads[k, 0], quads[k, 1], quads[k, 2], quads[k, 3]
+        g = x if quad_taut[k] else ref
         if c == d:
             pts = (a, b, c, a)
             n_sides = 3
@@ -224,18 +229,18 @@ def stable_time_step(x, quads, quad_speed, tri, tri_speed, cable_nodes, cable_k,
         longest = 0.0
         for s in range(n_sides):
             p, q = pts[s], pts[(s + 1) % n_sides]
-            ll = math.sqrt((x[q, 0] - x[p, 0]) ** 2 + (x[q, 1] - x[p, 1]) ** 2
-                           + (x[q, 2] - x[p, 2]) ** 2)
+            ll = math.sqrt((g[q, 0] - g[p, 0]) ** 2 + (g[q, 1] - g[p, 1]) ** 2
+                           + (g[q, 2] - g[p, 2]) ** 2)
             longest = max(longest, ll)
         if n_sides == 3:
-            ux, uy, uz = x[b, 0] - x[a, 0], x[b, 1] - x[a, 1], x[b, 2] - x[a, 2]
-            vx, vy, vz = x[c, 0] - x[a, 0], x[c, 1] - x[a, 1], x[c, 2] - x[a, 2]
+            ux, uy, uz = g[b, 0] - g[a, 0], g[b, 1] - g[a, 1], g[b, 2] - g[a, 2]
+            vx, vy, vz = g[c, 0] - g[a, 0], g[c, 1] - g[a, 1], g[c, 2] - g[a, 2]
             area = 0.5 * math.sqrt((uy * vz - uz * vy) ** 2 + (uz * vx - ux * vz) ** 2
                                    + (ux * vy - uy * vx) ** 2)
             length = 2.0 * area / longest
         else:
-            ux, uy, uz = x[c, 0] - x[a, 0], x[c, 1] - x[a, 1], x[c, 2] - x[a, 2]
-            vx, vy, vz = x[d, 0] - x[b, 0], x[d, 1] - x[b, 1], x[d, 2] - x[b, 2]
+            ux, uy, uz = g[c, 0] - g[a, 0], g[c, 1] - g[a, 1], g[c, 2] - g[a, 2]
+            vx, vy, vz = g[d, 0] - g[b, 0], g[d, 1] - g[b, 1], g[d, 2] - g[b, 2]
             area = 0.5 * math.sqrt((uy * vz - uz * vy) ** 2 + (uz * vx - ux * vz) ** 2
                                    + (ux * vy - uy * vx) ** 2)
             length = area / longest
@@ -243,13 +248,14 @@ def stable_time_step(x, quads, quad_speed, tri, tri_speed, cable_nodes, cable_k,
     dt_tri = big
     for k in range(tri.shape[0]):
         a, b, c = tri[k, 0], tri[k, 1], tri[k, 2]
+        g = x if tri_taut[k] else ref
         longest = 0.0
         for p, q in ((a, b), (b, c), (c, a)):
-            ll = math.sqrt((x[q, 0] - x[p, 0]) ** 2 + (x[q, 1] - x[p, 1]) ** 2
-                           + (x[q, 2] - x[p, 2]) ** 2)
+            ll = math.sqrt((g[q, 0] - g[p, 0]) ** 2 + (g[q, 1] - g[p, 1]) ** 2
+                           + (g[q, 2] - g[p, 2]) ** 2)
             longest = max(longest, ll)
-        ux, uy, uz = x[b, 0] - x[a, 0], x[b, 1] - x[a, 1], x[b, 2] - x[a, 2]
-        vx, vy, vz = x[c, 0] - x[a, 0], x[c, 1] - x[a, 1], x[c, 2] - x[a, 2]
+        ux, uy, uz = g[b, 0] - g[a, 0], g[b, 1] - g[a, 1], g[b, 2] - g[a, 2]
+        vx, vy, vz = g[c, 0] - g[a, 0], g[c, 1] - g[a, 1], g[c, 2] - g[a, 2]
         area = 0.5 * math.sqrt((uy * vz - uz * vy) ** 2 + (uz * vx - ux * vz) ** 2
                                + (ux * vy - uy * vx) ** 2)
         dt_tri = min(dt_tri, 2.0 * area / longest / tri_speed[k])

@@ -4,7 +4,8 @@ LS-DYNA's scheme: ``v(n+1/2) = v(n-1/2) + a(n) dt(n)``, ``x(n+1) = x(n) + v(n+1/
 with ``dt(n) = (dt(n-1/2) + dt(n+1/2)) / 2``; the step ``dt(n+1/2)`` is TSSFAC times the
 smallest element step of the current geometry (:func:`~._kernels.stable_time_step`: the
 deck's shells as LS-DYNA computes them, the split triangles the solver integrates, the
-cables as discrete elements; the smallest of the three governs). The first half step starts
+cables as discrete elements; the smallest of the three governs); slack cloth, which has no
+stiffness in its crumpled shape, is measured in the reference geometry). The first half step starts
 from the initial velocity, ``v(1/2) = v(0) + a(0) dt / 2``. Fixed DOFs
 (*BOUNDARY_SPC_SET) keep zero velocity; their reaction is the force the constraint puts on
 the node. Rigid bodies move with their centre-of-mass velocity and their angular momentum
@@ -129,6 +130,8 @@ class Integrator:
         for j, e in enumerate(mb.element):
             first.setdefault(int(e), j)
         self.quad_speed = np.array([self.tri_speed[first[int(e)]] for e in m.quad_element])
+        quad_of = {int(e): k for k, e in enumerate(m.quad_element)}
+        self._tri_quad = np.array([quad_of.get(int(e), 0) for e in mb.element], dtype=np.int64)
         self.cable_k = m.cables.ea_n / m.cables.length_m
         n = m.n_nodes
         self.mass = m.mass_kg.copy()
@@ -167,10 +170,15 @@ class Integrator:
     # --- pieces ---------------------------------------------------------------------------
     def element_time_steps(self) -> tuple[float, float, float]:
         """``(shell, triangle, cable)`` element steps of the current geometry [s], before
-        TSSFAC."""
+        TSSFAC; slack cloth (no stress at the last step) is measured in the reference
+        geometry (it has no stiffness in its current, possibly crumpled, shape)."""
         m = self.model
+        taut = np.any(self.stress != 0.0, axis=1) | self._first
+        quad_taut = np.zeros(len(m.quads), bool)
+        np.logical_or.at(quad_taut, self._tri_quad, taut)
         return stable_time_step(self.x, m.quads, self.quad_speed, m.membranes.tri,
-                                self.tri_speed, m.cables.nodes, self.cable_k, self.dt_mass)
+                                self.tri_speed, m.cables.nodes, self.cable_k, self.dt_mass,
+                                m.reference_m, quad_taut, taut)
 
     def stable_dt(self) -> float:
         """TSSFAC times the smallest element step [s]."""
