@@ -121,14 +121,54 @@ def _loops(tri: NDArray[np.int64]) -> list[NDArray[np.int64]]:
     return loops
 
 
+@numba.njit(cache=True)
+def _fan_nb(x, loop):
+    """Area vector (edges as in their triangles: into the volume) and centroid of the fan
+    of ``loop`` to its centroid."""
+    cx = cy = cz = 0.0
+    n = loop.shape[0]
+    for k in range(n):
+        i = loop[k, 0]
+        cx += x[i, 0]
+        cy += x[i, 1]
+        cz += x[i, 2]
+    cx, cy, cz = cx / n, cy / n, cz / n
+    ax = ay = az = 0.0
+    for k in range(n):
+        i, j = loop[k, 0], loop[k, 1]
+        ux, uy, uz = x[i, 0] - cx, x[i, 1] - cy, x[i, 2] - cz
+        vx, vy, vz = x[j, 0] - cx, x[j, 1] - cy, x[j, 2] - cz
+        ax += 0.5 * (uy * vz - uz * vy)
+        ay += 0.5 * (uz * vx - ux * vz)
+        az += 0.5 * (ux * vy - uy * vx)
+    return np.array([ax, ay, az]), np.array([cx, cy, cz])
+
+
+@numba.njit(cache=True)
+def _tri_volume(x, tri):
+    v = 0.0
+    for k in range(tri.shape[0]):
+        a, b, c = tri[k, 0], tri[k, 1], tri[k, 2]
+        v += (x[a, 0] * (x[b, 1] * x[c, 2] - x[b, 2] * x[c, 1])
+              + x[a, 1] * (x[b, 2] * x[c, 0] - x[b, 0] * x[c, 2])
+              + x[a, 2] * (x[b, 0] * x[c, 1] - x[b, 1] * x[c, 0]))
+    return v / 6.0
+
+
+@numba.njit(cache=True)
+def _loop_volume(x, loop):
+    _, cen = _fan_nb(x, loop)
+    v = 0.0
+    for k in range(loop.shape[0]):
+        a, b = loop[k, 0], loop[k, 1]            # fan triangle (centre, b, a)
+        v += (cen[0] * (x[b, 1] * x[a, 2] - x[b, 2] * x[a, 1])
+              + cen[1] * (x[b, 2] * x[a, 0] - x[b, 0] * x[a, 2])
+              + cen[2] * (x[b, 0] * x[a, 1] - x[b, 1] * x[a, 0]))
+    return v / 6.0
+
+
 def _closed_volume(x, tri, loops) -> float:
-    a, b, c = x[tri[:, 0]], x[tri[:, 1]], x[tri[:, 2]]
-    v = float(np.sum(a * np.cross(b, c))) / 6.0
-    for lp in loops:
-        cen = x[lp[:, 0]].mean(axis=0)
-        p, q = x[lp[:, 1]], x[lp[:, 0]]         # fan triangle (centre, b, a)
-        v += float(np.sum(cen * np.cross(p, q))) / 6.0
-    return v
+    return float(_tri_volume(x, tri)) + sum(float(_loop_volume(x, lp)) for lp in loops)
 
 
 def canopy_geometry(reference: NDArray, tri: NDArray[np.int64], part: NDArray[np.int64], *,
@@ -275,6 +315,8 @@ class AirModel:
         self.areas = np.zeros(m)
         self.dp = np.zeros(m)
         self.state = AirState(force_n=np.zeros(3))
+        self._disk_tri = np.ascontiguousarray(geometry.tri[geometry.disk])
+        self._band_tri = np.ascontiguousarray(geometry.tri[geometry.band])
         self._t_prev: float | None = None
         self.mass: float | None = None
 
@@ -287,8 +329,8 @@ class AirModel:
             Node positions [m].
         """
         g = self.g
-        v = (abs(_closed_volume(x, g.tri[g.disk], [g.vent, g.disk_edge]))
-             + abs(_closed_volume(x, g.tri[g.band], [g.band_top, g.skirt])))
+        v = (abs(_closed_volume(x, self._disk_tri, [g.vent, g.disk_edge]))
+             + abs(_closed_volume(x, self._band_tri, [g.band_top, g.skirt])))
         a1, c1 = self._fan(x, g.disk_edge)
         a2, c2 = self._fan(x, g.band_top)
         return v + 0.5 * (np.linalg.norm(a1) + np.linalg.norm(a2)) * float(
@@ -296,9 +338,7 @@ class AirModel:
 
     @staticmethod
     def _fan(x, loop):
-        cen = x[loop[:, 0]].mean(axis=0)
-        a, b = x[loop[:, 0]] - cen, x[loop[:, 1]] - cen
-        return 0.5 * np.cross(a, b).sum(axis=0), cen
+        return _fan_nb(x, loop)
 
     @staticmethod
     def _perimeter(x, loop) -> float:
