@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from parafsi import ReadError
 from parafsi.postprocess import read_ascii, read_status
 
 from . import writers as W
@@ -266,142 +267,256 @@ def test_header_only_database_is_a_note_and_dbfsi_without_titles_is_said(tmp_pat
 
 
 # --- more databases -----------------------------------------------------------------------
-# None of the shared fixtures holds abstat, slefsi, sleout, swforc, bndout, deforc or ncforc
-# (see their MANIFEST): the files are written here in the converter's look (header, column
-# titles, E-format fields that may touch) and read back; the fixtures still read as before
-# (test_ascii, test_d3plot, test_run).
+# None of the shared fixtures holds these databases in ASCII. The layouts are those of LSTC's
+# binout-to-ASCII converter l2a.c (the 2002 source and revision 93473, both public; the
+# widths are its C formats) and, for sleout, of a solver-written R16 file (a public crimping
+# run whose results carry no licence: its structure is written here, not its data). The
+# one real file copied is a BSD-3-Clause R6.1.2 MPP binout with a swforc branch.
 
-def _rows_file(path, titles, rows, *, banner=None):
-    lines = [*W.header(), titles]
-    for k, r in enumerate(rows):
-        if banner is not None:
-            lines.append(banner(k))
-        lines.append(r)
-    return W.write(path, lines)
+T3 = np.array([0.0, 1.0, 2.0])
 
 
-def test_abstat_with_material_lines_and_units(tmp_path):
+def _bag(scale=1.0):
+    base = dict(v=1e6, p=1e-4, ie=5.0, din=0.1, den=1.2e-9, dout=0.05, tm=1e-3, gt=300.0,
+                sa=2e4, r=10.0, doutp=0.02, doutv=0.03)
+    return {c: v * scale * np.array([1.0, 2.0, 3.0]) for c, v in base.items()}
+
+
+@pytest.mark.parametrize("outp", [True, False], ids=["l2a-93473", "l2a-2002"])
+def test_abstat_converter_layouts_material_lines_and_units(tmp_path, outp):
     from parafsi.postprocess import UNIT_SYSTEMS
 
-    titles = ("      time     airbag/cv #      volume       pressure   internal energy"
-              "    dm/dt in      density     dm/dt out    total mass     gas temp."
-              "   surface area    reaction")
-    lines = [*W.header(version="smp d R14.1"), " airbag statistics", "", titles]
-    for k, t in enumerate((0.0, 1.0, 2.0)):
-        vals = (t, 1, 1e6 * (k + 1), 1e-4 * (k + 1), 5.0, 0.1, 1.2e-9, 0.05, 1e-3 * (k + 1),
-                300.0 + k, 2e4, 10.0)
-        lines.append(W.e(t, 12) + f"{1:8d}" + "".join(W.e(v, 15, 5) for v in vals[2:]))
-        lines.append(f"   Material I.D. = {7:5d}" + "".join(W.e(v, 15, 5) for v in (
-            0.5e-3 * (k + 1), 0.05)))
-        lines.append(titles)
-    lines = lines[:-1]
-    # the material rows name their own columns
-    text = "\n".join(lines).replace(
-        "   Material I.D. =", "      total mass     dm/dt in\n   Material I.D. =")
-    path = tmp_path / "abstat"
-    path.write_text(text + "\n")
+    mats = {1: [(7, np.array([5.0, 4.0, 3.0]), np.array([0.0, 1.0, 2.0])),
+                (8, np.ones(3), np.zeros(3))]}
+    path = W.abstat(tmp_path / "abstat", T3, {1: _bag(), 2: _bag(2.0)},
+                    materials=mats if outp else None, outp=outp,
+                    titles={1: "canopy", 2: "bag two"})
     h = read_ascii(path, warn=False)
+    assert h.legend == {1: "canopy", 2: "bag two"}
+    assert h.channel("volume").column(2).tolist() == [2e6, 4e6, 6e6]
     si = h.to_si(UNIT_SYSTEMS["t-mm-s"])
     assert si.channel("volume").column(1) == pytest.approx([1e-3, 2e-3, 3e-3])   # mm3 -> m3
     assert si.channel("pressure").column(1) == pytest.approx([100.0, 200.0, 300.0])  # MPa
-    assert si.channel("total_mass").column(1) == pytest.approx([1.0, 2.0, 3.0])   # t -> kg
-    assert si.channel("gas_temp").column(1) == pytest.approx([300.0, 301.0, 302.0])
-    assert si.channel("material_total_mass").column(7) == pytest.approx([0.5, 1.0, 1.5])
+    assert si.channel("total_mass").column(1) == pytest.approx([1.0, 2.0, 3.0])    # t -> kg
+    assert si.channel("dm_dt_in").column(1) == pytest.approx([100.0, 200.0, 300.0])  # t/s
+    assert si.channel("surface_area").column(1) == pytest.approx([0.02, 0.04, 0.06])
+    assert si.channel("gas_temp").column(1) == pytest.approx([300.0, 600.0, 900.0])
+    assert not any(c.model_units for c in si.channels.values())
+    if outp:
+        assert si.channel("dm_dt_outv").column(2) == pytest.approx([60.0, 120.0, 180.0])
+        # "Material I.D.=  7  Unblocked  Area = ...    Blocked  Area= ..." belong to material 7
+        assert h.channel("unblocked_area").column(7).tolist() == [5.0, 4.0, 3.0]
+        assert si.channel("blocked_area").column(7) == pytest.approx([0.0, 1e-6, 2e-6])
+        assert h.channel("blocked_area").ids.tolist() == [7, 8]
+    else:
+        assert "dm_dt_outp" not in h.channels and "unblocked_area" not in h.channels
+
+
+def test_abstat_material_line_without_values_is_refused(tmp_path):
+    path = W.abstat(tmp_path / "abstat", T3, {1: _bag()},
+                    materials={1: [(7, np.ones(3), np.ones(3))]})
+    text = path.read_text().splitlines()
+    k = next(i for i, ln in enumerate(text) if "Material I.D." in ln)
+    text[k] = "   Material I.D.=       7  Unblocked  Area"
+    path.write_text("\n".join(text) + "\n")
+    with pytest.raises(ReadError, match=r"line \d+: no 'label = value' pair"):
+        read_ascii(path, warn=False)
+
+
+def test_sleout_r16_solver_layout(tmp_path):
+    e = {1: (np.zeros(3), np.zeros(3), np.zeros(3)),
+         2: (np.array([0.0, -1.504e-3, -0.1449]), np.array([0.0, 2.2e-3, 0.225]),
+             np.array([0.0, 6.964e-4, 7.963e-2]))}
+    path = W.sleout(tmp_path / "sleout", T3, e, titles={1: "FERRULE", 2: "PUNCH"})
+    lines = path.read_text().splitlines()
+    # the R16 row: id, surfa, surfb (E13.4 with a leading zero), 28 blanks, frictional
+    assert "         2  -0.1504E-02   0.2200E-02" + " " * 31 + "0.6964E-03" in lines
+    h = read_ascii(path)
+    assert h.version.startswith("ls-dyna smp d R16")
+    assert h.legend[2] == "PUNCH"
+    assert h.channel("surfa_energy").column(2).tolist() == [0.0, -1.504e-3, -0.1449]
+    assert h.channel("frictional_energy").column(2).tolist() == [0.0, 6.964e-4, 7.963e-2]
+    assert h.channel("total_surfb_energy").values.tolist() == [0.0, 2.2e-3, 0.225]
+    assert h.channel("total_frictional_energy").values.tolist() == [0.0, 6.964e-4, 7.963e-2]
+    assert h.channel("total_energy").values == pytest.approx([0.0, 6.96e-4, 0.0801])
+    assert h.channel("cycle").values.tolist() == [1.0, 101.0, 201.0]
+    assert all(c.dimension == "energy" for n, c in h.channels.items() if n != "cycle")
+
+
+def test_sleout_2002_converter_layout_single_sided_row(tmp_path):
+    e = {3: (np.array([1.0, 2.0, 3.0]), np.zeros(3), np.zeros(3)),
+         4: (np.array([4.0, 4.0, 4.0]), np.array([5.0, 6.0, 7.0]), np.zeros(3))}
+    path = W.sleout(tmp_path / "sleout", T3, e, layout="l2a2002", single_sided=(3,))
+    assert "frictional" not in path.read_text()
+    h = read_ascii(path)
+    assert h.channel("surfa_energy").column(3).tolist() == [1.0, 2.0, 3.0]
+    assert h.channel("surfb_energy").ids.tolist() == [4]     # single-sided 3: no surfb value
+    assert h.channel("surfb_energy").column(4).tolist() == [5.0, 6.0, 7.0]
+    assert h.channel("total_surfb_energy").values.tolist() == [5.0, 6.0, 7.0]   # "mastr"
+    assert "frictional_energy" not in h.channels
+
+
+def _welds():
+    return {52890: dict(axial=np.array([0.0, 0.5, -0.9]), shear=np.array([0.0, 1.0, 2.49]),
+                        length=np.full(3, 2.5), rmom=np.array([0.0, 3.0, 6.23]),
+                        failure=np.zeros(3)),
+            52891: dict(axial=np.array([0.0, 0.1, 0.0]), shear=np.array([0.0, 0.2, 0.0]),
+                        length=np.full(3, 2.5), rmom=np.zeros(3),
+                        failure=np.array([0.0, 0.0, 1.0]), ftime=np.array([0.0, 0.0, 1.5]))}
+
+
+@pytest.mark.parametrize("layout", ["l2a", "l2a2002"])
+def test_swforc_converter_layouts_ids_failure_and_blank_fields(tmp_path, layout):
+    path = W.swforc(tmp_path / "swforc", T3, _welds(), layout=layout)
+    h = read_ascii(path)
+    # the entity is the id after "ID", not the ordinal the row starts with
+    assert h.channel("axial_force").ids.tolist() == [52890, 52891]
+    assert h.channel("shear_force").column(52890).tolist() == [0.0, 1.0, 2.49]
+    assert h.channel("failure").column(52891).tolist() == [0.0, 0.0, 1.0]
+    assert h.channel("failure_time").column(52891).tolist() == [0.0, 0.0, 1.5]
+    assert h.channel("length").column(52890).tolist() == [2.5, 2.5, 2.5]
+    assert np.isnan(h.channel("length").column(52891)[2])        # failed: not printed
+    assert h.channel("length").dimension == "length"
+    if layout == "l2a":
+        assert h.channel("resultant_moment").column(52890).tolist() == [0.0, 3.0, 6.23]
+        assert h.channel("resultant_moment").dimension == "moment"
+    else:
+        assert "resultant_moment" not in h.channels
+
+
+def test_swforc_value_under_no_title_is_refused(tmp_path):
+    path = W.swforc(tmp_path / "swforc", T3, _welds())
+    text = path.read_text().replace("  2.50000E+00  0.00000E+00\n",
+                                    "  2.50000E+00  0.00000E+00" + " " * 30 + "1.0E+00\n", 1)
+    path.write_text(text)
+    with pytest.raises(ReadError, match="under no title"):
+        read_ascii(path)
+
+
+def test_swforc_real_r6_binout_matches_ascii_names(shared_fixtures):
+    from parafsi.postprocess import UNIT_SYSTEMS
+    from parafsi.postprocess._binout import read_binout
+
+    h = read_binout(shared_fixtures / "qd-cae__qd-cae-python/test/binout")["swforc"]
+    assert h.version == "mpp d R6.1.2"
+    assert h.time.size == 321 and h.time[-1] == pytest.approx(32.0, abs=1e-3)
+    # the binout variables carry the ASCII reader's channel names (torsion: solids only)
+    assert {"axial_force", "shear_force", "failure", "failure_time", "length",
+            "resultant_moment"} <= set(h.channels)
+    ax = h.channel("axial_force")
+    assert ax.ids.tolist() == list(range(52890, 52916))        # 26 constraint welds
+    assert ax.dimension == "force" and h.channel("resultant_moment").dimension == "moment"
+    si = h.to_si(UNIT_SYSTEMS["kg-mm-ms"])                     # kN -> N, kN*mm -> N*m
+    assert si.channel("axial_force").values.max() == pytest.approx(
+        1e3 * ax.values.max(), rel=1e-12)
+    assert si.channel("resultant_moment").values.max() == pytest.approx(
+        h.channel("resultant_moment").values.max(), rel=1e-12)
     assert not any(c.model_units for c in si.channels.values())
 
 
-def test_sleout_slefsi_summary_rows(tmp_path):
-    for name, a, b in (("sleout", "slave", "master"), ("slefsi", "structure", "fluid")):
-        lines = [*W.header()]
-        for k, t in enumerate((0.0, 1e-3)):
-            lines += [f" time = {W.e(t, 12)}",
-                      f"    contact #       {a:>10s}      {b:>10s}     frictional"
-                      if name == "sleout" else
-                      f"    coupling #      {a:>10s}      {b:>10s}      total energy",
-                      f"{3:12d}" + "".join(W.e(v, 13, 4) for v in (1.0 + k, 2.0, 3.0)),
-                      f"{4:12d}" + "".join(W.e(v, 13, 4) for v in (4.0, 5.0 + k, 6.0)),
-                      " summary    " + "".join(W.e(v, 13, 4) for v in (5.0 + k, 7.0 + k,
-                                                                       9.0))]
-        h = read_ascii(W.write(tmp_path / name, lines))
-        first = "surfa_energy" if name == "sleout" else "structure_energy"
-        assert h.channel(first).column(3).tolist() == [1.0, 2.0]
-        assert h.channel(f"total_{first}").values.tolist() == [5.0, 6.0]
-        assert h.time.tolist() == [0.0, 1e-3]
-        assert all(c.dimension == "energy" for c in h.channels.values())
+def test_deforc_translational_and_rotational_springs(tmp_path):
+    f = np.array([[0.0, 0.0, -1.0], [0.0, 0.0, -2.0], [0.0, 0.0, -3.0]])
+    path = W.deforc(tmp_path / "deforc", T3, {101: (f, np.array([0.0, 0.1, 0.2])),
+                                              102: (np.tile([1.0, 0.0, 0.0], (3, 1)),
+                                                    np.array([0.0, 0.01, 0.02]))},
+                    rotational=(102,))
+    h = read_ascii(path)
+    assert h.legend == {101: "spring 101", 102: "spring 102"}
+    assert h.channel("resultant_force").column(101).tolist() == [1.0, 2.0, 3.0]
+    assert h.channel("displacement").column(101).tolist() == [0.0, 0.1, 0.2]
+    assert h.channel("displacement").dimension == "length"
+    assert h.channel("x_moment").column(102).tolist() == [1.0, 1.0, 1.0]
+    assert h.channel("rotation").dimension == "angle"
+    assert h.channel("x_force").ids.tolist() == [101]          # moments are not forces
 
 
-def test_swforc_deforc_ncforc(tmp_path):
-    sw = _rows_file(tmp_path / "swforc",
-                    "      time     constraint #     axial       shear     failure",
-                    [W.e(t, 12) + f"{11:8d}" + "".join(W.e(v, 12, 4) for v in (
-                        100.0 * t, -5.0, 0.0)) for t in (0.0, 1.0)])
-    h = read_ascii(sw)
-    assert h.channel("axial_force").column(11).tolist() == [0.0, 100.0]
-    assert h.channel("shear_force").dimension == "force"
-    de = tmp_path / "deforc"
-    lines = [*W.header()]
-    for t in (0.0, 0.5):
-        lines += [f" d i s c r e t e   e l e m e n t   f o r c e s   at time {W.e(t, 12)}",
-                  "   element       x-force     y-force     z-force   resultant force",
-                  f"{21:10d}" + "".join(W.e(v, 12, 4) for v in (0.0, 0.0, -10.0 * (1 + t),
-                                                                10.0 * (1 + t)))]
-    h = read_ascii(W.write(de, lines))
-    assert h.channel("resultant_force").column(21).tolist() == [10.0, 15.0]
-    nc = tmp_path / "ncforc"
-    lines = [*W.header()]
-    for t in (0.0, 0.5):
-        for side in ("slave", "master"):
-            lines += [f" contact interface   1 {side} side   time= {W.e(t, 12)}",
-                      "      node       x-force     y-force     z-force    pressure",
-                      f"{5:10d}" + "".join(W.e(v, 12, 4) for v in (1.0, 2.0, 3.0 + t,
-                                                                   0.5))]
-    h = read_ascii(W.write(nc, lines))
-    assert h.channel("surfa_z_force").column(5).tolist() == [3.0, 3.5]
-    assert h.channel("surfb_pressure").dimension == "pressure"
+def test_ncforc_interfaces_sides_and_coordinate_rows(tmp_path):
+    def q(a):
+        return np.column_stack([a] * 7) * np.arange(1, 8)
+
+    path = W.ncforc(tmp_path / "ncforc", T3, {(1, "slave"): {5: q(T3 + 1), 6: q(T3 + 2)},
+                                              (1, "master"): {5: q(-T3)},
+                                              (2, "slave"): {5: q(np.full(3, 9.0))}})
+    h = read_ascii(path)
+    assert h.channel("i1_surfa_z_force").column(6).tolist() == [6.0, 9.0, 12.0]
+    assert h.channel("i1_surfa_pressure").column(5).tolist() == [4.0, 8.0, 12.0]
+    assert h.channel("i1_surfa_x_coordinate").column(5).tolist() == [5.0, 10.0, 15.0]
+    assert h.channel("i1_surfb_x_force").column(5).tolist() == [0.0, -1.0, -2.0]
+    # node 5 is in both interfaces: its values stay apart
+    assert h.channel("i2_surfa_x_force").column(5).tolist() == [9.0, 9.0, 9.0]
+    assert h.channel("i1_surfb_pressure").dimension == "pressure"
+    assert h.channel("i2_surfa_z_coordinate").dimension == "length"
 
 
-def test_bndout_nodes_and_rigid_bodies(tmp_path):
-    lines = [*W.header()]
-    for k, t in enumerate((0.0, 1.0)):
-        lines += ["", f" n o d a l   f o r c e/e n e r g y    o u t p u t  t={W.e(t, 9, 3)}",
-                  "", " velocity boundary condition forces/energy",
-                  f" nd#{7:8d}  xforce={W.e(1.0, 13, 4)}   yforce={W.e(0.0, 13, 4)}  zforce="
-                  f"{W.e(-50.0 * (k + 1), 13, 4)}   energy={W.e(0.0, 13, 4)}",
-                  f" mat#{5:7d}  xforce={W.e(2.0, 13, 4)}   yforce={W.e(0.0, 13, 4)}  zforce="
-                  f"{W.e(9.0, 13, 4)}   energy={W.e(0.0, 13, 4)}",
-                  f"              xmoment={W.e(0.0, 13, 4)}  ymoment={W.e(3.0, 13, 4)}  "
-                  f"zmoment={W.e(0.0, 13, 4)}",
-                  f"              xtotal={W.e(3.0, 13, 4)}   ytotal={W.e(0.0, 13, 4)}  "
-                  f"ztotal={W.e(9.0 - 50.0 * (k + 1), 13, 4)}   etotal={W.e(0.0, 13, 4)}"]
-    h = read_ascii(W.write(tmp_path / "bndout", lines))
-    assert h.channel("z_force").column(7).tolist() == [-50.0, -100.0]
-    assert h.channel("rb_z_force").column(5).tolist() == [9.0, 9.0]
-    assert h.channel("rb_y_moment").column(5).tolist() == [3.0, 3.0]
-    assert h.channel("z_total").values.tolist() == [-41.0, -91.0]
+def test_bndout_sections_setid_rigid_bodies_and_totals(tmp_path):
+    path = W.bndout(tmp_path / "bndout", T3, discrete={21: np.tile([1.0, -3.0, 2.0], (3, 1))},
+                    velocity={11: np.tile([0.0, 0.0, -50.0], (3, 1)) * T3[:, None]},
+                    bodies={5: (np.tile([2.0, 0.0, 9.0], (3, 1)),
+                                np.tile([0.0, 3.0, 0.0], (3, 1)))}, setids={11: 901})
+    h = read_ascii(path)
+    assert h.time.tolist() == [0.0, 1.0, 2.0]                  # one record per time
+    assert h.channel("discrete_y_force").column(21).tolist() == [-3.0, -3.0, -3.0]
+    assert h.channel("velocity_z_force").column(11).tolist() == [0.0, -50.0, -100.0]
+    assert h.channel("velocity_setid").column(11).tolist() == [901.0] * 3
+    assert h.channel("velocity_setid").dimension == "count"
+    assert h.channel("velocity_rb_z_force").column(5).tolist() == [9.0] * 3
+    assert h.channel("velocity_rb_y_moment").column(5).tolist() == [3.0] * 3
+    # each section keeps its own totals
+    assert h.channel("discrete_y_total").values.tolist() == [-3.0] * 3
+    assert h.channel("velocity_z_total").values.tolist() == [9.0, -41.0, -91.0]
 
 
 def test_new_databases_are_read_in_a_run(tmp_path):
     from parafsi.postprocess import read_run
 
-    _rows_file(tmp_path / "swforc", "      time     constraint #     axial       shear",
-               [W.e(t, 12) + f"{11:8d}" + "".join(W.e(v, 12, 4) for v in (1.0, 2.0))
-                for t in (0.0, 1.0)])
+    W.swforc(tmp_path / "swforc", T3, _welds())
+    W.sleout(tmp_path / "sleout", T3, {1: (np.ones(3), np.ones(3), np.zeros(3))})
     W.messag(tmp_path / "messag", end="normal")
     run = read_run(tmp_path, unit_system="kg-mm-ms")
-    assert run.histories["swforc"].channel("axial_force").column(11)[0] == pytest.approx(1e3)
+    assert run.histories["swforc"].channel("shear_force").column(52890)[1] == \
+        pytest.approx(1e3)                                       # kN -> N
+    assert run.histories["sleout"].channel("surfa_energy").column(1)[0] == \
+        pytest.approx(1.0)                                       # kN*mm = J
     assert not any("not read by parafsi" in n for n in run.notes)
 
 
 def test_binout_branches_of_the_new_databases_get_dimensions():
-    from parafsi.postprocess._binout import _RENAME, _dims
+    from parafsi.postprocess._binout import _ID_VARS, _RENAME, _dims
 
     ab = _dims("abstat")
-    assert (ab["volume"], ab["pressure"], ab["dm_dt_in"], ab["gas_temp"],
-            ab["surface_area"]) == ("volume", "pressure", "mass_rate", "temperature", "area")
+    # l2a reads these binout names for abstat (revision 93473)
+    assert (ab["volume"], ab["pressure"], ab["dm_dt_in"], ab["gas_temp"], ab["surface_area"],
+            ab["dm_dt_outp"], ab["blocked_area"]) == (
+        "volume", "pressure", "mass_rate", "temperature", "area", "mass_rate", "area")
+    assert _ID_VARS["abstat"]["unblocked_area"] == "mat_ids"
     sl = _dims("sleout")
     assert sl[_RENAME["sleout"]["slave"]] == "energy"
+    assert sl[_RENAME["sleout"]["total_friction"]] == "energy"
     assert _dims("swforc")[_RENAME["swforc"]["axial"]] == "force"
-    assert _dims("bndout")["rb_z_force"] == "force"
+    assert _dims("ncforc/master_00001")[_RENAME["ncforc"]["x"]] == "length"
+    assert _dims("bndout/velocity/nodes")[_RENAME["bndout"]["zforce"]] == "force"
+    assert _dims("deforc")["rotation"] == "angle"
+
+
+def test_binout_deforc_rotational_elements_split_by_irot():
+    from parafsi.postprocess import _binout
+
+    data = {"time": np.array([0.0, 1.0]), "ids": np.array([1, 2]), "irot": np.array([0, 1]),
+            "x_force": np.array([[1.0, 7.0], [2.0, 8.0]]),
+            "displacement": np.array([[0.1, 0.5], [0.2, 0.6]])}
+
+    class Fake:
+        """The lasso Binout calls _read_branch makes, on a deforc branch (irot: 0, 1)."""
+
+        def read(self, *path):
+            return list(data) if len(path) == 1 else data[path[1]]
+
+    (_, h), = _binout._read_branch(Fake(), ("deforc",), None)
+    assert h.channel("x_force").column(1).tolist() == [1.0, 2.0]
+    assert h.channel("x_moment").column(2).tolist() == [7.0, 8.0]
+    assert h.channel("x_moment").dimension == "moment"
+    assert h.channel("rotation").column(2).tolist() == [0.5, 0.6]
+    assert h.channel("rotation").dimension == "angle"
 
 
 def test_local_frame_secforc_turned_with_rbdout_axes(tmp_path):

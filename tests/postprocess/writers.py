@@ -290,3 +290,211 @@ def d3plot(path: Path, states, shells, times, *, part_index=None, part_ids=(1,),
     path.parent.mkdir(parents=True, exist_ok=True)
     d.write_d3plot(str(path), single_file=single_file)
     return path
+
+
+# --- more databases: layouts of LSTC's binout-to-ASCII converter (l2a.c, the 2002 source and
+# the later revision 93473 kept in qd-cae-python) and of a solver-written R16 sleout; the
+# structure is copied, never the data ------------------------------------------------------
+
+def l2a_header(title: str = "parafsi test deck", version: str = "mpp d R13.1.1",
+               date: str = "01/01/2025") -> list[str]:
+    """The two header lines of the converter (``output_title``, "revision" format)."""
+    return [f" {title}", f"                         ls-dyna {version:<22s} date {date}"]
+
+
+def abstat(path: Path, times, bags: dict[int, dict[str, np.ndarray]], *,
+           materials: dict[int, list[tuple[int, np.ndarray, np.ndarray]]] | None = None,
+           outp: bool = True, titles: dict[int, str] | None = None,
+           version: str = "mpp d R13.1.1") -> Path:
+    """bags: id -> {"v","p","ie","din","den","dout","tm","gt","sa","r"[,"doutp","doutv"]}.
+
+    ``materials``: bag id -> [(material id, unblocked area, blocked area)] printed after the
+    bag's row as ``Material I.D.=`` lines; ``outp``: the two porous/vent outflow columns of the
+    later converter (absent in the 2002 one)."""
+    lines = l2a_header(version=version) + legend(titles or {i: f"bag {i}" for i in bags})
+    head = ("      time   airbag/cv #  volume        pressure    internal energy"
+            "      dm/dt in      density dm/dt out  total mass gas temp. surface area"
+            "   reaction" + (" dm/dt outp dm/dt outv" if outp else ""))
+    for k, t in enumerate(times):
+        lines += ["", "", head]
+        for bid, q in bags.items():
+            row = (e(t, 12, 5) + f"{bid:8d}" + "".join(e(q[c][k], 15, 4) for c in
+                                                    ("v", "p", "ie", "din", "den"))
+                   + "".join(e(q[c][k], 11, 3) for c in ("dout", "tm", "gt", "sa", "r")))
+            if outp:
+                row += e(q["doutp"][k], 11, 3) + e(q["doutv"][k], 11, 3)
+            lines.append(row)
+            for mid, ub, b in (materials or {}).get(bid, []):
+                lines.append(f"   Material I.D.={mid:8d}  Unblocked  Area ={e(ub[k], 12, 4)}"
+                             f"    Blocked  Area={e(b[k], 12, 4)}")
+    return write(path, lines)
+
+
+def _e4(x: float, width: int) -> str:
+    """Fortran ``E`` edit with a leading zero (``0.1234E+01``), as the solver prints."""
+    if x == 0.0:
+        return f"{'0.0000E+00':>{width}s}"
+    exp = math.floor(math.log10(abs(x))) + 1
+    mant = abs(x) / 10.0 ** exp
+    if round(mant, 4) >= 1.0:
+        mant, exp = mant / 10.0, exp + 1
+    s = f"{'-' if x < 0 else ''}0.{round(mant * 1e4):04d}E{exp:+03d}"
+    return s.rjust(width)
+
+
+def _e7(x: float, width: int = 14) -> str:
+    if x == 0.0:
+        return "0.0000000E+00".rjust(width)
+    exp = math.floor(math.log10(abs(x))) + 1
+    mant = abs(x) / 10.0 ** exp
+    if round(mant, 7) >= 1.0:
+        mant, exp = mant / 10.0, exp + 1
+    return f"{'-' if x < 0 else ''}0.{round(mant * 1e7):07d}E{exp:+03d}".rjust(width)
+
+
+def sleout(path: Path, times, interfaces: dict[int, tuple[np.ndarray, ...]], *,
+           layout: str = "r16", titles: dict[int, str] | None = None,
+           single_sided: tuple[int, ...] = ()) -> Path:
+    """interfaces: id -> (surfa, surfb, frictional) energies over time.
+
+    ``r16``: the solver-written R16 file (``surfa surfb``, a ``frictional`` column, the
+    ``friction energy`` summary line, leading-zero E fields); ``l2a2002``: LSTC's 2002
+    converter (``slave master``, no friction, a single-sided interface prints one value).
+    """
+    r16 = layout == "r16"
+    lines = ([" parafsi test deck", "                    ls-dyna smp d R16 R16.1_180_d50332d"
+              " date 07/09/2025", ""] if r16 else l2a_header())
+    lines += [*legend(titles or {i: f"contact {i}" for i in interfaces}), "", ""]
+    a, b = ("surfa", "surfb") if r16 else ("slave", "master")
+    for k, t in enumerate(times):
+        lines += ["", "", f" contact interface energy file, time={_e7(t)}",
+                  f"    #             {a}       {b}        cycle={100 * k + 1:14d}"
+                  + ("    frictional" if r16 else ""), ""]
+        tot = np.zeros(3)
+        for cid, (ea, eb, ef) in interfaces.items():
+            tot += (ea[k], eb[k], ef[k])
+            if r16:
+                lines.append(f"{cid:10d}{_e4(ea[k], 13)}{_e4(eb[k], 13)}{' ' * 28}"
+                             f"{_e4(ef[k], 13)}")
+            elif cid in single_sided:
+                lines.append(f"{cid:10d}{e(ea[k], 13, 4)}")
+            else:
+                lines.append(f"{cid:10d}{e(ea[k], 13, 4)}{e(eb[k], 13, 4)}")
+        side_b = "surfb" if r16 else "mastr"
+        lines += ["", f" summary   total {a} side={_e7(tot[0])}",
+                  f"           total {side_b} side={_e7(tot[1])}",
+                  f"           total energy    ={_e7(tot[0] + tot[1])}"]
+        if r16:
+            lines.append(f"           friction energy ={_e7(tot[2])}")
+        lines += ["", ""]
+    return write(path, lines)
+
+
+def swforc(path: Path, times, welds: dict[int, dict[str, np.ndarray]], *,
+           layout: str = "l2a", kind: str = "spotweld beam  ID   ") -> Path:
+    """welds: id -> {"axial","shear","length"[,"rmom"],"failure"(0/1)[,"ftime"]} over time.
+
+    ``l2a``: the later converter (``failure`` column, ``rslt moment``, ``torsion`` titles);
+    ``l2a2002``: the 2002 converter (``time ... length`` only, blank failure field)."""
+    new = layout == "l2a"
+    lines = l2a_header() if new else l2a_header(version="(version ls971)")
+    for k, t in enumerate(times):
+        if new:
+            lines += ["", " constraint #      axial        shear         time  failure"
+                          "                                       length  rslt moment"
+                          "      torsion"]
+        else:
+            lines += ["", " constraint #      axial        shear         time"
+                          "                                                length"]
+        for n, (wid, q) in enumerate(welds.items(), start=1):
+            failed = q["failure"][k] >= 1.0
+            row = (f"      {n:5d}{e(q['axial'][k], 13, 5)}{e(q['shear'][k], 13, 5)}"
+                   f"{e(t, 13, 5)}  {'failure' if failed else ('0.0E+00' if new else ''):<7s}"
+                   f"    {kind}{wid:8d}")
+            if failed:
+                row += f"               failure time={e(q['ftime'][k], 12, 4)}"
+            else:
+                row += e(q["length"][k], 13, 5)
+                if new:
+                    row += e(q["rmom"][k], 13, 5) if "rmom" in q else " " * 13
+            lines.append(row)
+    return write(path, lines)
+
+
+def deforc(path: Path, times, springs: dict[int, tuple[np.ndarray, np.ndarray]], *,
+           rotational: tuple[int, ...] = ()) -> Path:
+    """springs: id -> (force vector (n, 3), change in length (n,)); rotational ids print
+    moments and the relative rotation."""
+    lines = l2a_header() + legend({i: f"spring {i}" for i in springs})
+    for k, t in enumerate(times):
+        lines += ["", f" time.........................{e(t, 14)}"]
+        for sid, (f, d) in springs.items():
+            lines.append(f" spring/damper number.........{sid:10d}")
+            rot = sid in rotational
+            for ax in "xyz":
+                lab = f"{ax}-moment" if rot else f"{ax}-force"
+                lines.append(f" {lab:.<29s}{e(f[k]['xyz'.index(ax)], 14)}")
+            lines.append(f" {'resultant moment' if rot else 'resultant force':.<29s}"
+                         f"{e(float(np.linalg.norm(f[k])), 14)}")
+            lines.append(f" {'relative rotation' if rot else 'change in length':.<29s}"
+                         f"{e(d[k], 14)}")
+    return write(path, lines)
+
+
+def ncforc(path: Path, times, sides: dict[tuple[int, str], dict[int, np.ndarray]]) -> Path:
+    """sides: (interface, "slave"|"master") -> {node: (n, 7) = fx fy fz p x y z}."""
+    lines = l2a_header() + legend({i: f"contact {i}" for i, _ in sides})
+    for k, t in enumerate(times):
+        for (iface, side), nodes in sides.items():
+            lines += ["", "", f" forces (t={e(t, 11, 5)}) for interface{iface:10d} "
+                              f"{side:<6s} side", "",
+                      "     node           x-force/      y-force/      z-force/     pressure/",
+                      "                   coordinate    coordinate    coordinate"]
+            for nid, q in nodes.items():
+                lines.append(f"{nid:10d}      " + "".join(e(v, 14, 5) for v in q[k][:4]))
+                lines.append(" " * 16 + "".join(e(v, 14, 5) for v in q[k][4:]))
+    return write(path, lines)
+
+
+def bndout(path: Path, times, *, discrete: dict[int, np.ndarray] | None = None,
+           velocity: dict[int, np.ndarray] | None = None,
+           bodies: dict[int, tuple[np.ndarray, np.ndarray]] | None = None,
+           setids: dict[int, int] | None = None) -> Path:
+    """discrete / velocity: node -> (n, 3) force; bodies: rigid body -> ((n, 3) force,
+    (n, 3) moment) in the velocity section. Totals per section are the sums."""
+    lines = l2a_header()
+
+    def banner(t):
+        return ["", "", "", "", "", f" n o d a l   f o r c e/e n e r g y    o u t p u t   "
+                                    f"t={e(t, 9, 3)}"]
+
+    def nd(tag, i, f, tail=""):
+        return (f"{tag}{i:8d}  xforce={e(f[0], 13, 4)}   yforce={e(f[1], 13, 4)}  zforce="
+                f"{e(f[2], 13, 4)}   energy={e(0.0, 13, 4)}{tail}")
+
+    def total(f):
+        return (f"              xtotal={e(f[0], 13, 4)}   ytotal={e(f[1], 13, 4)}  ztotal="
+                f"{e(f[2], 13, 4)}   etotal={e(0.0, 13, 4)}")
+
+    for k, t in enumerate(times):
+        if discrete:
+            lines += [*banner(t), "", "", "", "", "", " discrete nodal point forces ", ""]
+            tot = np.zeros(3)
+            for nid, f in discrete.items():
+                lines.append(nd(" nd#", nid, f[k]))
+                tot += f[k]
+            lines.append(total(tot))
+        if velocity or bodies:
+            lines += [*banner(t), "", "", "", "", "",
+                      " velocity boundary condition forces/rigid body moments ", ""]
+            tot = np.zeros(3)
+            for nid, f in (velocity or {}).items():
+                lines.append(nd(" nd#", nid, f[k], f"   setid ={(setids or {}).get(nid, 0):8d}"))
+                tot += f[k]
+            for bid, (f, m) in (bodies or {}).items():
+                lines.append(nd("mat#", bid, f[k]))
+                lines.append(f"             xmoment={e(m[k][0], 13, 4)}  ymoment="
+                             f"{e(m[k][1], 13, 4)} zmoment={e(m[k][2], 13, 4)}")
+                tot += f[k]
+            lines.append(total(tot))
+    return write(path, lines)

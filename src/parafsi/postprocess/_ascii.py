@@ -2,21 +2,27 @@
 
 Every format is an :class:`AsciiFormat` in :data:`ASCII_FORMATS`: its file name, the layout
 parser it uses and a table from the labels printed in the file to channel names (binout's
-names) and physical dimensions. Nine layout parsers (three of them for fixed multi-line
-blocks) cover the twelve formats:
+names) and physical dimensions. Thirteen layout parsers (three of them for fixed multi-line
+blocks) cover the nineteen formats:
 
 ========== ================================================================== ==============
 layout     how records look                                                   formats
 ========== ================================================================== ==============
 dotted     ``label......... value`` lines, entity-number lines open a scope   glstat, sbtout,
-                                                                              jntforc
-keyed      ``name= value`` pairs, an id pattern opens a scope                 matsum, nodfor
+                                                                              jntforc, deforc
+keyed      ``name= value`` pairs, an id pattern opens a scope, a heading      matsum, nodfor,
+           a section                                                          bndout
 table      a ``( at time t )`` banner, a column header, one row per entity    nodout
 resultants beam banners with a ``resultants axial ...`` row per beam          elout
 records    one line per entity with the time on the line                      rcforc
 blocks     fixed multi-line records per entity (secforc, spcforc, rbdout)     secforc,
                                                                               spcforc, rbdout
 columns    column-title lines define the values of the rows                   dbfsi
+titled     rows under a title line, mapped by title phrase; ``label = value`` abstat, slefsi
+           lines of a sub-entity
+sleout     time banner, ``# slave master cycle= n`` titles, summary block     sleout
+swforc     title row, one row per constraint ending ``<type> ID n`` + fields  swforc
+ncforc     ``forces (t= ) for interface n side`` banner, two rows per node    ncforc
 ========== ================================================================== ==============
 
 All parsers share the tolerance rules of ../shared/reference/lsdyna_results_formats.md
@@ -32,6 +38,7 @@ names the file and the line.
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import re
 import warnings
@@ -392,12 +399,22 @@ def _parse_keyed(src: _Source) -> TimeHistory:
     recs = _Records(src)
     current: dict[str, int | None] = {}
     last_scope: list[str | None] = [None]
-    patterns = [(re.compile(p, re.I), s) for p, s in fmt.scopes.items()]
+    patterns = [(re.compile(p, re.I), s) for p, s in fmt.scopes.items()
+                if not p.startswith("section:")]
+    sections = [(p[8:], s) for p, s in fmt.scopes.items() if p.startswith("section:")]
+    section: list[str] = [""]
 
     def body(i: int, line: str) -> None:
         low = line.lower()
         if low.strip().startswith("maximum mass increase"):
             return
+        if sections:
+            text = " ".join(low.split())
+            for phrase, name in sections:
+                if phrase in text:
+                    section[0] = f"{name}_"
+                    current.clear()
+                    return
         line_scope = None
         for pat, scope in patterns:
             m = pat.search(line)
@@ -410,7 +427,11 @@ def _parse_keyed(src: _Source) -> TimeHistory:
             if m.group("val").startswith("**"):
                 src.overflow += 1
             if key == fmt.time_label:
-                recs.new(value, i)
+                # bndout repeats the banner with the same time before each section: one
+                # record per output time
+                if not recs.times or value != recs.times[-1]:
+                    recs.new(value, i)
+                section[0] = ""
                 continue
             # "<scope>:<key>" when the same key means another entity's value (bndout's
             # xforce of a node and of a rigid body)
@@ -425,7 +446,7 @@ def _parse_keyed(src: _Source) -> TimeHistory:
             entity = current.get(scope) if scope else None
             if scope and entity is None:
                 raise src.error(i, f"{key!r} before any {scope} id")
-            recs.put(name, dim, entity, value, i)
+            recs.put(section[0] + name, dim, entity, value, i)
 
     return _run(src, recs, body)
 
@@ -770,6 +791,7 @@ def _parse_columns(src: _Source) -> TimeHistory:
     return hist
 
 
+_LABEL_PAIR = re.compile(rf"(?P<label>[A-Za-z][A-Za-z .]*?)\s*=\s*(?P<val>{_NUM})")
 _BANNER_TIME = re.compile(rf"(?:\bat\s+time|\btime\s*=|\bt\s*=)\s*(?P<t>{_NUM})", re.I)
 _SIDE = re.compile(r"\b(master|slave|surfa|surfb)\b", re.I)
 
@@ -810,9 +832,10 @@ def _parse_titled(src: _Source) -> TimeHistory:
     The time is a ``time`` column or the last time banner (``time = t``, ``at time t``,
     ``t= t``); the entity is the ``id`` column (a single unnamed entity otherwise); a row
     opened by a word of ``scopes`` (``summary``, ``total``) is a global row whose channels
-    get that prefix; a line matching a ``re:`` scope (``Material I.D. = 5``) makes the
-    following rows belong to that sub-entity under the scope's prefix; ``master``/``slave``
-    in a banner prefix the channels with ``surfb_``/``surfa_``.
+    get that prefix; a line matching a ``re:`` scope (abstat's ``Material I.D.=  5
+    Unblocked  Area = 1.2E+03    Blocked  Area= 0.0E+00``) holds ``label = value`` pairs of
+    that sub-entity (the material id is the entity, the labels map through ``fields``);
+    ``master``/``slave`` in a banner prefix the channels with ``surfb_``/``surfa_``.
     """
     fmt = src.fmt
     recs = _Records(src)
@@ -829,15 +852,20 @@ def _parse_titled(src: _Source) -> TimeHistory:
 
     def body(i: int, line: str) -> None:
         low = " ".join(line.lower().split())
-        for pat, prefix in subs:
+        for pat, _prefix in subs:
             m = pat.search(line)
             if m:
-                state["sub"] = (prefix, int(m.group(1)))
-                rest = line[m.end():]
-                if not _FIRST_NUM.search(rest):
-                    return
-                line, low = rest, " ".join(rest.lower().split())
-                break
+                if last_time[0] is None:
+                    raise src.error(i, f"{fmt.name} sub-entity line before any output time")
+                entity = int(m.group(1))
+                pairs = list(_LABEL_PAIR.finditer(line[m.end():]))
+                if not pairs:
+                    raise src.error(i, f"no 'label = value' pair after the {fmt.name} "
+                                       "sub-entity id")
+                for pm in pairs:
+                    name, dim = _lookup(fmt, None, _norm(pm.group("label")))
+                    recs.put(name, dim, entity, to_float(pm.group("val")), i)
+                return
         first = low.split(" ", 1)[0] if low else ""
         if not _FIRST_NUM.fullmatch(first) and first not in words:
             titles = _titles(fmt, line)
@@ -882,6 +910,215 @@ def _parse_titled(src: _Source) -> TimeHistory:
     return _run(src, recs, body)
 
 
+_SLE_TIME = re.compile(rf"contact\s+interface\s+energy\s+file\s*,\s*time\s*=\s*(?P<t>{_NUM})",
+                       re.I)
+_SLE_TITLE = re.compile(r"^\s*#\s+(?P<titles>.*)$")
+_SLE_SUMMARY = re.compile(rf"^\s*(?:summary\s+)?(?P<label>[a-z][a-z ]*?)\s*=\s*(?P<val>{_NUM})",
+                          re.I)
+
+
+def _parse_sleout(src: _Source) -> TimeHistory:
+    """sleout: a time banner, a ``#  slave master cycle= N  frictional`` title row, one row
+    per interface (id, then the values under those titles) and the ``summary`` block.
+
+    Side titles ``slave``/``master`` (older files) and ``surfa``/``surfb`` (R16) name the
+    same columns. A row with fewer values than titles (a single-sided interface in LSTC's
+    2002 converter, which prints the slave value only) fills the titles from the left.
+    """
+    fmt = src.fmt
+    recs = _Records(src)
+    cols: list[tuple[str, str]] = []
+
+    def body(i: int, line: str) -> None:
+        nonlocal cols
+        m = _SLE_TIME.search(line)
+        if m:
+            recs.new(to_float(m.group("t")), i)
+            cols = []
+            return
+        m = _SLE_TITLE.match(line)
+        if m:
+            words = m.group("titles").lower().split()
+            cols = []
+            k = 0
+            while k < len(words):
+                w = words[k]
+                if w == "cycle=":
+                    if k + 1 < len(words) and words[k + 1].isdigit():
+                        recs.put("cycle", "count", None, float(words[k + 1]), i)
+                        k += 2
+                        continue
+                    raise src.error(i, "sleout title row: no cycle number after 'cycle='")
+                if w.startswith("cycle="):
+                    recs.put("cycle", "count", None, float(w[6:]), i)
+                elif w in fmt.fields:
+                    cols.append(fmt.fields[w][:2])
+                else:
+                    cols.append((_slug(w), "unknown"))
+                k += 1
+            return
+        low = line.strip().lower()
+        if low.startswith("summary") or (not _FIRST_NUM.match(low) and "=" in low):
+            sm = _SLE_SUMMARY.match(line.strip()[7:] if low.startswith("summary") else line)
+            if not sm:
+                raise src.error(i, "sleout summary line without 'label = value'")
+            label = " ".join(sm.group("label").lower().split())
+            name, dim = fmt.fields.get(f"summary:{label}", (f"total_{_slug(label)}",
+                                                            "unknown"))
+            recs.put(name, dim, None, to_float(sm.group("val")), i)
+            return
+        row = _ROW.match(line)
+        if not row:
+            return
+        if not cols:
+            raise src.error(i, "sleout interface row before a '#  slave  master' title row")
+        values = src.numbers(i, row.group("rest"))
+        if not values or len(values) > len(cols):
+            raise src.error(i, f"expected 1 to {len(cols)} values "
+                               f"({' '.join(n for n, _ in cols)}), found {len(values)}")
+        for (name, dim), v in zip(cols, values, strict=False):
+            recs.put(name, dim, int(row.group("id")), v, i)
+
+    return _run(src, recs, body)
+
+
+_SW_TITLE = re.compile(r"^\s*constraint\s+#\s+axial", re.I)
+#: ordinal, axial, shear, time, then the failure field: the word ``failure``, a failure
+#: value (``%8.4f`` or a 7-character number whose exponent may be 2 digits without ``E``)
+#: or blanks, then the constraint type and ``ID n``.
+_SW_ROW = re.compile(
+    rf"^\s*(?P<ord>\d+)\s*(?P<axial>{_NUM})\s*(?P<shear>{_NUM})\s*(?P<time>{_NUM})"
+    r"\s*(?P<fail>failure|[+-]?(?:\d+\.\d*|\.\d+)(?:[EeDd]?[+-]\d{2,3})?)?\s+"
+    r"(?P<type>[A-Za-z][A-Za-z/ ]*?)\s+ID\s+(?P<id>\d+)(?P<rest>.*)$")
+_SW_KEYED = re.compile(rf"(?P<key>failure\s+time|fcmx|t)\s*=\s*(?P<val>{_NUM})", re.I)
+
+
+def _parse_swforc(src: _Source) -> TimeHistory:
+    """swforc: per output time a title row (``constraint #  axial  shear  time  failure ...
+    length  rslt moment  torsion [fp1 fn1 fp2 fn2]``), then one row per constraint: its
+    ordinal, axial and shear force, the time, the failure field, the type (``constraint/weld``,
+    ``spotweld beam``, ``spotweld solid``, ...) and ``ID n`` (the entity), then the values
+    after the id, each assigned to the title whose right edge it shares (LS-DYNA leaves a
+    field blank when it does not apply), or a ``failure time=`` / ``fcmx= t=`` pair.
+    """
+    fmt = src.fmt
+    recs = _Records(src)
+    ends: list[tuple[int, str, str]] = []
+    last_t: list[float | None] = [None]
+
+    def body(i: int, line: str) -> None:
+        nonlocal ends
+        if _SW_TITLE.match(line):
+            low = line.lower()
+            ends = []
+            for ph in ("length", "rslt moment", "torsion", "fp1", "fn1", "fp2", "fn2"):
+                k = low.find(ph)
+                if k >= 0:
+                    name, dim = fmt.fields.get(ph, (_slug(ph), "unknown"))
+                    ends.append((k + len(ph), name, dim))
+            ends.sort()
+            return
+        m = _SW_ROW.match(line)
+        if not m:
+            if _FIRST_NUM.match(line.strip()):
+                raise src.error(i, "swforc row not of the form 'n axial shear time [failure]"
+                                   " <type> ID id ...'")
+            return
+        t = to_float(m.group("time"))
+        if last_t[0] is None or t != last_t[0]:
+            recs.new(t, i)
+            last_t[0] = t
+        ent = int(m.group("id"))
+        f = fmt.fields
+        recs.put(*f["axial"], ent, to_float(m.group("axial")), i)
+        recs.put(*f["shear"], ent, to_float(m.group("shear")), i)
+        fail = m.group("fail")
+        recs.put(*f["failure"], ent,
+                 1.0 if fail and fail.lower() == "failure" else
+                 (to_float(re.sub(r"(\d)([+-]\d{2,3})$", r"\1E\2", fail)) if fail else 0.0), i)
+        rest = m.group("rest")
+        base = m.start("rest")
+        seen = {f["failure time"][0]}
+        recs.put(*f["failure time"], ent, 0.0, i)   # binout's value until a failure
+        for km in _SW_KEYED.finditer(rest):
+            name, dim = f[" ".join(km.group("key").lower().split())]
+            recs.put(name, dim, ent, to_float(km.group("val")), i)
+            seen.add(name)
+        plain = _SW_KEYED.sub(lambda x: " " * len(x.group(0)), rest)
+        for nm in re.finditer(_NUM, plain):
+            end = base + nm.end()
+            if not ends:
+                raise src.error(i, "swforc value after the id but no column titles")
+            near = min(ends, key=lambda e: abs(e[0] - end))
+            if abs(near[0] - end) > 6:
+                raise src.error(i, f"swforc value at column {end} under no title "
+                                   f"({', '.join(n for _, n, _ in ends)})")
+            recs.put(near[1], near[2], ent, to_float(nm.group(0)), i)
+            seen.add(near[1])
+        for _end, name, dim in ends:       # a blank field: not printed for this constraint
+            if name not in seen:
+                recs.put(name, dim, ent, math.nan, i)
+
+    return _run(src, recs, body)
+
+
+_NC_BANNER = re.compile(rf"forces\s*\(\s*t\s*=\s*(?P<t>{_NUM})\s*\)\s*for\s+interface\s*"
+                        r"(?P<iface>\d+)\s+(?P<side>master|slave|surfa|surfb)\s+side", re.I)
+
+
+def _parse_ncforc(src: _Source) -> TimeHistory:
+    """ncforc: per time and interface side a banner ``forces (t= t) for interface n master
+    side``, the two title rows (``node  x-force/  y-force/  z-force/  pressure/`` over
+    ``coordinate  coordinate  coordinate``) and two rows per node: the id with the forces and
+    pressure, then the coordinates. Channels are ``i<n>_<side>_<quantity>`` (side ``surfa``
+    for ``slave``, ``surfb`` for ``master``) with the node ids as entities, because one node
+    can belong to several interfaces.
+    """
+    fmt = src.fmt
+    recs = _Records(src)
+    state: dict[str, object] = {"prefix": None, "node": None}
+    last_t: list[float | None] = [None]
+    force_cols = [fmt.fields[k][:2] for k in ("x-force/", "y-force/", "z-force/",
+                                               "pressure/")]
+    coord_cols = [fmt.fields[k][:2] for k in ("x-coordinate", "y-coordinate",
+                                               "z-coordinate")]
+
+    def body(i: int, line: str) -> None:
+        m = _NC_BANNER.search(line)
+        if m:
+            t = to_float(m.group("t"))
+            if last_t[0] is None or t != last_t[0]:
+                recs.new(t, i)
+                last_t[0] = t
+            side = "surfa" if m.group("side").lower() in ("slave", "surfa") else "surfb"
+            state["prefix"], state["node"] = f"i{int(m.group('iface'))}_{side}_", None
+            return
+        low = line.strip().lower()
+        if low.startswith("node") or low.startswith("coordinate"):
+            return
+        row = _ROW.match(line)
+        prefix = state["prefix"]
+        if prefix is None:
+            raise src.error(i, "ncforc value row before a 'forces (t= ...) for interface' "
+                               "banner")
+        if row and len(src.numbers(i, row.group("rest"))) == len(force_cols):
+            node = int(row.group("id"))
+            for (name, dim), v in zip(force_cols, src.numbers(i, row.group("rest")),
+                                      strict=True):
+                recs.put(f"{prefix}{name}", dim, node, v, i)
+            state["node"] = node
+            return
+        values = src.numbers(i, line)
+        if len(values) != len(coord_cols) or state["node"] is None:
+            raise src.error(i, "expected a node row (id, 4 values) or its coordinate row "
+                               f"(3 values), found {len(values)} values")
+        for (name, dim), v in zip(coord_cols, values, strict=True):
+            recs.put(f"{prefix}{name}", dim, state["node"], v, i)   # type: ignore[arg-type]
+        state["node"] = None
+
+    return _run(src, recs, body)
+
+
 _LAYOUTS: dict[str, Callable[[_Source], TimeHistory]] = {
     "dotted": _parse_dotted,
     "keyed": _parse_keyed,
@@ -893,10 +1130,13 @@ _LAYOUTS: dict[str, Callable[[_Source], TimeHistory]] = {
     "rbdout": _parse_rbdout,
     "columns": _parse_columns,
     "titled": _parse_titled,
+    "sleout": _parse_sleout,
+    "swforc": _parse_swforc,
+    "ncforc": _parse_ncforc,
 }
 
 # ---------------------------------------------------------------------------------------
-# the twelve formats
+# the formats
 
 _E, _V = "energy", "velocity"
 register_ascii_format(AsciiFormat(
@@ -1093,21 +1333,20 @@ _T = ("time", "time")
 register_ascii_format(AsciiFormat(
     name="abstat", layout="titled",
     description="airbag / control-volume histories (volume, pressure, temperature, mass "
-                "flow in/out, leakage, areas): the closest analogue of a canopy's inflation",
-    scopes={r"re:material\s+i\.?\s*d\.?\s*(?:#|no\.?)?\s*[:=]?\s*(\d+)": "material"},
+                "flow in/out, blocked/unblocked areas): the closest analogue of a canopy's "
+                "inflation",
+    scopes={r"re:material\s+i\.d\.\s*=\s*(\d+)": "material"},
     fields={
-        "time": _T, "airbag/cv #": _ID, "airbag #": _ID, "airbag/cv": _ID, "bag #": _ID,
-        "cv #": _ID, "id": _ID, "airbag": _ID,
+        # the title row of LSTC's converter (and of the solver's file), read by phrase
+        "time": _T, "airbag/cv #": _ID,
         "volume": ("volume", "volume"), "pressure": ("pressure", "pressure"),
         "internal energy": ("internal_energy", _E), "dm/dt in": ("dm_dt_in", "mass_rate"),
         "density": ("density", "density"), "dm/dt out": ("dm_dt_out", "mass_rate"),
         "total mass": ("total_mass", "mass"), "gas temp.": ("gas_temp", "temperature"),
-        "gas temp": ("gas_temp", "temperature"), "temperature": ("gas_temp", "temperature"),
         "surface area": ("surface_area", "area"), "reaction": ("reaction", "force"),
+        "dm/dt outp": ("dm_dt_outp", "mass_rate"), "dm/dt outv": ("dm_dt_outv", "mass_rate"),
+        # "Material I.D.=  N  Unblocked  Area = x    Blocked  Area= y" (per material/part)
         "unblocked area": ("unblocked_area", "area"), "blocked area": ("blocked_area", "area"),
-        "leakage": ("leakage", "mass_rate"), "mass flow in": ("dm_dt_in", "mass_rate"),
-        "mass flow out": ("dm_dt_out", "mass_rate"), "mass": ("total_mass", "mass"),
-        "vent area": ("vent_area", "area"), "leakage area": ("leakage_area", "area"),
     }))
 
 register_ascii_format(AsciiFormat(
@@ -1122,63 +1361,73 @@ register_ascii_format(AsciiFormat(
             "total energy": ("total_energy", _E), "total": ("total_energy", _E)}))
 
 register_ascii_format(AsciiFormat(
-    name="sleout", layout="titled",
+    name="sleout", layout="sleout",
     description="contact interface energies per side (line-canopy, canopy self contact)",
-    scopes={"summary": "total", "total": "total"},
-    fields={"time": _T, "contact #": _ID, "interface": _ID, "interface #": _ID, "id": _ID,
-            "slave": ("surfa_energy", _E), "surfa": ("surfa_energy", _E),
+    fields={"slave": ("surfa_energy", _E), "surfa": ("surfa_energy", _E),
             "master": ("surfb_energy", _E), "surfb": ("surfb_energy", _E),
             "frictional": ("frictional_energy", _E),
-            "frictional energy": ("frictional_energy", _E),
-            "total energy": ("total_energy", _E)}))
+            "transducer": ("is_transducer", "count"),
+            "summary:total slave side": ("total_surfa_energy", _E),
+            "summary:total surfa side": ("total_surfa_energy", _E),
+            "summary:total mastr side": ("total_surfb_energy", _E),
+            "summary:total master side": ("total_surfb_energy", _E),
+            "summary:total surfb side": ("total_surfb_energy", _E),
+            "summary:total energy": ("total_energy", _E),
+            "summary:friction energy": ("total_frictional_energy", _E)}))
 
 register_ascii_format(AsciiFormat(
-    name="swforc", layout="titled",
+    name="swforc", layout="swforc",
     description="spot-weld / constraint forces: axial and shear force, moments, failure",
-    fields={"time": _T, "constraint #": _ID, "weld #": _ID, "weld id": _ID, "id": _ID,
-            "nodal constraint/spotweld id": _ID,
-            "axial": ("axial_force", "force"), "axial force": ("axial_force", "force"),
-            "shear": ("shear_force", "force"), "shear force": ("shear_force", "force"),
-            "torsion": ("torsion", "moment"), "bending": ("bending_moment", "moment"),
-            "moment": ("bending_moment", "moment"), "length": ("length", "length"),
+    fields={"axial": ("axial_force", "force"), "shear": ("shear_force", "force"),
             "failure": ("failure", "dimensionless"),
-            "failure function": ("failure", "dimensionless"),
-            "time of failure": ("failure_time", "time"),
-            "failure time": ("failure_time", "time"), "status": ("status", "count")}))
+            "failure time": ("failure_time", "time"),
+            "fcmx": ("max_failure", "dimensionless"), "t": ("max_failure_time", "time"),
+            "length": ("length", "length"), "rslt moment": ("resultant_moment", "moment"),
+            "torsion": ("torsion", "moment")}))
 
 register_ascii_format(AsciiFormat(
-    name="deforc", layout="titled",
+    name="deforc", layout="dotted",
     description="discrete element (spring/damper) forces: a riser or line modelled by "
                 "springs",
-    fields={"time": _T, "element": _ID, "element #": _ID, "id": _ID,
-            "x-force": ("x_force", "force"), "y-force": ("y_force", "force"),
-            "z-force": ("z_force", "force"), "resultant": ("resultant_force", "force"),
-            "resultant force": ("resultant_force", "force"), "force": ("force", "force"),
-            "x-moment": ("x_moment", "moment"), "y-moment": ("y_moment", "moment"),
-            "z-moment": ("z_moment", "moment"), "moment": ("moment", "moment"),
-            "displacement": ("displacement", "length"),
-            "elongation": ("displacement", "length"), "rotation": ("rotation", "angle")}))
+    scopes={"spring/damper number": "element"},
+    fields={"element:x-force": ("x_force", "force"), "element:y-force": ("y_force", "force"),
+            "element:z-force": ("z_force", "force"),
+            "element:resultant force": ("resultant_force", "force"),
+            "element:change in length": ("displacement", "length"),
+            "element:x-moment": ("x_moment", "moment"),
+            "element:y-moment": ("y_moment", "moment"),
+            "element:z-moment": ("z_moment", "moment"),
+            "element:resultant moment": ("resultant_moment", "moment"),
+            "element:relative rotation": ("rotation", "angle")}))
 
 register_ascii_format(AsciiFormat(
-    name="ncforc", layout="titled",
+    name="ncforc", layout="ncforc",
     description="nodal contact forces per interface side (where the lines load the canopy)",
-    fields={"time": _T, "node": _ID, "node #": _ID, "id": _ID,
-            "x-force": ("x_force", "force"), "y-force": ("y_force", "force"),
-            "z-force": ("z_force", "force"), "pressure": ("pressure", "pressure"),
-            "x": ("x_coordinate", "length"), "y": ("y_coordinate", "length"),
-            "z": ("z_coordinate", "length")}))
+    fields={"x-force/": ("x_force", "force"), "y-force/": ("y_force", "force"),
+            "z-force/": ("z_force", "force"), "pressure/": ("pressure", "pressure"),
+            "x-coordinate": ("x_coordinate", "length"),
+            "y-coordinate": ("y_coordinate", "length"),
+            "z-coordinate": ("z_coordinate", "length")}))
 
 register_ascii_format(AsciiFormat(
     name="bndout", layout="keyed", time_label="t",
     description="reaction forces at prescribed-motion nodes and rigid bodies (a confluence "
                 "point held by a prescribed velocity)",
-    scopes={r"nd#\s*(\d+)": "node", r"mat#\s*(\d+)": "rigid_body"},
+    scopes={r"nd#\s*(\d+)": "node", r"mt#\s*(\d+)": "rigid_body",
+            r"mat#\s*(\d+)": "rigid_body",
+            # section headings: channels of a section carry its name as prefix
+            "section:discrete nodal point forces": "discrete",
+            "section:pressure boundary condition forces": "pressure",
+            "section:velocity boundary condition forces": "velocity",
+            "section:orientation boundary condition": "orientation"},
     fields={"xforce": ("x_force", "force", "node"), "yforce": ("y_force", "force", "node"),
             "zforce": ("z_force", "force", "node"), "energy": ("energy", _E, "node"),
+            "setid": ("setid", "count", "node"),
             "rigid_body:xforce": ("rb_x_force", "force", "rigid_body"),
             "rigid_body:yforce": ("rb_y_force", "force", "rigid_body"),
             "rigid_body:zforce": ("rb_z_force", "force", "rigid_body"),
             "rigid_body:energy": ("rb_energy", _E, "rigid_body"),
+            "rigid_body:setid": ("rb_setid", "count", "rigid_body"),
             "xmoment": ("rb_x_moment", "moment", "rigid_body"),
             "ymoment": ("rb_y_moment", "moment", "rigid_body"),
             "zmoment": ("rb_z_moment", "moment", "rigid_body"),

@@ -28,7 +28,9 @@ __all__ = ["binout_files", "is_lsda", "read_binout"]
 BINOUT_NAME = re.compile(r"^binout(\d+)?(%\d+)?$")
 _META = {"date", "revision", "title", "version", "build_id", "legend", "legend_ids", "ids",
          "side", "element_types", "time", "cycle", "states", "setid", "mtype", "rigidbody",
-         "accelerometer", "coordinate_system", "nip", "mat", "mats", "local", "groups"}
+         "accelerometer", "coordinate_system", "nip", "mat", "mats", "local", "groups",
+         "irot", "mat_ids", "mat_counts", "single_sided", "is_transducer", "types",
+         "typenames"}
 _STATE_DIR = re.compile(r"^d\d{6,8}$")
 #: binout variable -> our channel name, where the two differ.
 _RENAME = {
@@ -41,6 +43,11 @@ _RENAME = {
                "total_master": "total_surfb_energy",
                "total_friction": "total_frictional_energy"},
     "swforc": {"axial": "axial_force", "shear": "shear_force"},
+    "ncforc": {"x": "x_coordinate", "y": "y_coordinate", "z": "z_coordinate"},
+    "bndout": {"xforce": "x_force", "yforce": "y_force", "zforce": "z_force",
+               "xmoment": "x_moment", "ymoment": "y_moment", "zmoment": "z_moment",
+               "xtotal": "x_total", "ytotal": "y_total", "ztotal": "z_total",
+               "etotal": "e_total"},
     "nodfor": {"xforce": "x_force", "yforce": "y_force", "zforce": "z_force",
                "xtotal": "x_total", "ytotal": "y_total", "ztotal": "z_total",
                "etotal": "e_total", "xlocal": "x_local", "ylocal": "y_local",
@@ -49,9 +56,13 @@ _RENAME = {
 #: channel name prefix -> metadata variable holding its ids (branches with several id sets).
 _ID_VARS = {
     "sbtout": {"belt_": "belt_ids", "ring_": "slipring_ids", "retractor_": "retractor_ids"},
+    "abstat": {"blocked_area": "mat_ids", "unblocked_area": "mat_ids"},
     "spcforc": {"x_force": "force_ids", "y_force": "force_ids", "z_force": "force_ids",
                 "x_moment": "moment_ids", "y_moment": "moment_ids", "z_moment": "moment_ids"},
 }
+#: deforc channel of a translational element -> its name for a rotational one (irot != 0).
+_DEFORC_ROT = {"x_force": "x_moment", "y_force": "y_moment", "z_force": "z_moment",
+               "resultant_force": "resultant_moment", "displacement": "rotation"}
 #: binout branch path -> ASCII format holding the dimensions of its channels.
 _ASCII_EQUIVALENT = {"elout/beam": "elout", "jntforc/joints": "jntforc"}
 
@@ -178,6 +189,7 @@ def _read_branch(b, path: tuple[str, ...], first: Path):
     rename = _RENAME.get(top, {})
     channels: dict[str, Channel] = {}
     side = np.asarray(meta_vals.get("side", []), dtype=np.int64).reshape(-1)
+    irot = np.asarray(meta_vals.get("irot", []), dtype=np.int64).reshape(-1)
     for name in names:
         if name in _META or name.endswith("_ids"):
             continue
@@ -198,6 +210,17 @@ def _read_branch(b, path: tuple[str, ...], first: Path):
         dim = dims.get(cname) or dimension_of(cname)
         if arr.ndim == 1:
             channels[cname] = Channel(values=arr, ids=None, dimension=dim)
+        elif top == "deforc" and irot.size == arr.shape[1] and irot.any() and \
+                cname in _DEFORC_ROT:
+            # a rotational spring/damper writes its moment and rotation into the same
+            # arrays: split them by the irot flag (the ASCII file prints them under
+            # x-moment ... relative rotation)
+            cid = col_ids if col_ids.size == arr.shape[1] else np.arange(
+                1, arr.shape[1] + 1, dtype=np.int64)
+            for mask, name in ((irot == 0, cname), (irot != 0, _DEFORC_ROT[cname])):
+                if mask.any():
+                    channels[name] = Channel(values=arr[:, mask], ids=cid[mask],
+                                             dimension=dims.get(name) or dimension_of(name))
         elif top == "rcforc" and side.size == arr.shape[1]:
             for s, label in ((0, "surfa_"), (1, "surfb_")):
                 mask = side == s
