@@ -9,7 +9,8 @@ from pathlib import Path
 from .conftest import LOCAL_FIXTURES, RealFiles
 
 LICENCES = {"open-lasso-python__lasso-python": ("LICENSE.md", "Redistribution and use"),
-            "ansys__example-data": ("LICENSE", "MIT License")}
+            "ansys__example-data": ("LICENSE", "MIT License"),
+            "qd-cae__qd-cae-python": ("LICENSE.txt", "Redistribution and use")}
 
 
 def test_each_copied_source_carries_its_licence_and_is_listed():
@@ -21,8 +22,9 @@ def test_each_copied_source_carries_its_licence_and_is_listed():
     files = [p for p in LOCAL_FIXTURES.rglob("*") if p.is_file() and p.name != "README.md"]
     total = sum(p.stat().st_size for p in files if not p.name.startswith("LICENSE"))
     stated = int(re.search(r"Total size: ([\d,]+) bytes", readme).group(1).replace(",", ""))
-    # small: every licensed file the tests read, and nothing else, under 10 MB in all
-    assert total == stated and total < 10_000_000
+    # small: every licensed file the tests read, and nothing else, under 11 MB in all (the
+    # only real swforc binout, 0.54 MB, took it past the former 10 MB)
+    assert total == stated and total < 11_000_000
     for folder in {p.parent for p in files if not p.name.startswith("LICENSE")}:
         assert folder.name in readme or folder.parent.name in readme
 

@@ -464,6 +464,14 @@ def test_bndout_sections_setid_rigid_bodies_and_totals(tmp_path):
     # each section keeps its own totals
     assert h.channel("discrete_y_total").values.tolist() == [-3.0] * 3
     assert h.channel("velocity_z_total").values.tolist() == [9.0, -41.0, -91.0]
+    # solver files print a set id on rigid-body lines too (read like the nodes' one)
+    text = path.read_text().replace("   energy=   0.0000E+00\n             xmoment",
+                                    "   energy=   0.0000E+00   setid =      77\n"
+                                    "             xmoment")
+    (tmp_path / "b2").mkdir()
+    h = read_ascii(W.write(tmp_path / "b2" / "bndout", text.splitlines()))
+    assert h.channel("velocity_rb_setid").column(5).tolist() == [77.0] * 3
+    assert h.channel("velocity_rb_z_force").column(5).tolist() == [9.0] * 3
 
 
 def test_new_databases_are_read_in_a_run(tmp_path):
