@@ -312,6 +312,43 @@ def test_abstat_converter_layouts_material_lines_and_units(tmp_path, outp):
         assert "dm_dt_outp" not in h.channels and "unblocked_area" not in h.channels
 
 
+def test_abstat_material_line_with_an_unknown_pair_keeps_it_in_model_units(tmp_path):
+    from parafsi.postprocess import UNIT_SYSTEMS
+
+    # a "Leakage =" pair after the areas (met in a public reader's sample, not in LSTC's
+    # converter): read, but its dimension is unknown, so it is never labelled SI
+    path = W.abstat(tmp_path / "abstat", T3, {1: _bag()},
+                    materials={1: [(7, np.ones(3), np.zeros(3))]})
+    path.write_text(path.read_text().replace(
+        "Blocked  Area=  0.0000E+00", "Blocked  Area=  0.0000E+00    Leakage      =  2.5E-01"))
+    si = read_ascii(path).to_si(UNIT_SYSTEMS["t-mm-s"])
+    assert si.channel("leakage").column(7).tolist() == [0.25] * 3
+    assert si.channel("leakage").model_units
+    assert si.channel("unblocked_area").column(7) == pytest.approx([1e-6] * 3)
+
+
+def test_binout_abstat_material_areas_take_the_material_ids():
+    from parafsi.postprocess import _binout
+
+    data = {"time": np.array([0.0, 1.0]), "ids": np.array([1]), "mat_ids": np.array([7, 8]),
+            "mat_counts": np.array([2]), "volume": np.array([[1.0], [2.0]]),
+            "blocked_area": np.array([[0.0, 1.0], [0.5, 1.0]]),
+            "unblocked_area": np.array([[3.0, 2.0], [2.5, 2.0]])}
+
+    class Fake:
+        """The lasso Binout calls _read_branch makes, on an abstat branch (2 materials)."""
+
+        def read(self, *path):
+            return list(data) if len(path) == 1 else data[path[1]]
+
+    (_, h), = _binout._read_branch(Fake(), ("abstat",), None)
+    assert h.channel("volume").column(1).tolist() == [1.0, 2.0]
+    assert h.channel("unblocked_area").ids.tolist() == [7, 8]
+    assert h.channel("blocked_area").column(7).tolist() == [0.0, 0.5]
+    assert h.channel("blocked_area").dimension == "area"
+    assert "mat_counts" not in h.channels
+
+
 def test_abstat_material_line_without_values_is_refused(tmp_path):
     path = W.abstat(tmp_path / "abstat", T3, {1: _bag()},
                     materials={1: [(7, np.ones(3), np.ones(3))]})
@@ -382,6 +419,19 @@ def test_swforc_converter_layouts_ids_failure_and_blank_fields(tmp_path, layout)
         assert h.channel("resultant_moment").dimension == "moment"
     else:
         assert "resultant_moment" not in h.channels
+
+
+@pytest.mark.parametrize("field", ["0.00+00", " 0.4500", "4.50-01"])
+def test_swforc_failure_field_forms(tmp_path, field):
+    # l2a prints a non-failed weld's failure value in 7 characters (tochar2: the exponent may
+    # lose its E and a digit) and a solid's as %8.4f
+    path = W.swforc(tmp_path / "swforc", T3, _welds())
+    path.write_text(path.read_text().replace("  0.0E+00    spotweld beam  ID      52890",
+                                             f"  {field}    spotweld beam  ID      52890"))
+    h = read_ascii(path, warn=False)
+    assert h.channel("failure").column(52890) == pytest.approx(
+        [0.45 if field.strip() != "0.00+00" else 0.0] * 3)
+    assert h.channel("length").column(52890).tolist() == [2.5] * 3
 
 
 def test_swforc_value_under_no_title_is_refused(tmp_path):
@@ -472,6 +522,32 @@ def test_bndout_sections_setid_rigid_bodies_and_totals(tmp_path):
     h = read_ascii(W.write(tmp_path / "b2" / "bndout", text.splitlines()))
     assert h.channel("velocity_rb_setid").column(5).tolist() == [77.0] * 3
     assert h.channel("velocity_rb_z_force").column(5).tolist() == [9.0] * 3
+
+
+def _cut_runs(tmp_path):
+    f = np.tile([1.0, 2.0, 3.0], (3, 1))
+    return {
+        "abstat": lambda p: W.abstat(p, T3, {1: _bag()}),
+        "sleout": lambda p: W.sleout(p, T3, {1: (np.ones(3), np.ones(3), np.ones(3))}),
+        "swforc": lambda p: W.swforc(p, T3, _welds()),
+        "deforc": lambda p: W.deforc(p, T3, {1: (f, np.ones(3))}),
+        "ncforc": lambda p: W.ncforc(p, T3, {(1, "slave"): {5: np.ones((3, 7))}}),
+        "bndout": lambda p: W.bndout(p, T3, velocity={11: f}),
+    }
+
+
+@pytest.mark.parametrize("name", ["abstat", "sleout", "swforc", "deforc", "ncforc",
+                                  "bndout"])
+def test_new_databases_cut_last_line_drops_the_last_record(tmp_path, name):
+    path = _cut_runs(tmp_path)[name](tmp_path / name)
+    lines = [ln for ln in path.read_text().splitlines() if ln.strip()]
+    # a killed run: the last line stops inside its second-last field
+    lines[-1] = lines[-1][: len(lines[-1]) - 20]
+    path.write_text("\n".join(lines) + "\n")
+    notes: list[str] = []
+    h = read_ascii(path, notes=notes, warn=False)
+    assert h.time.tolist() == [0.0, 1.0]
+    assert any("incomplete" in n and name in n for n in notes)
 
 
 def test_new_databases_are_read_in_a_run(tmp_path):

@@ -889,6 +889,10 @@ def _parse_titled(src: _Source) -> TimeHistory:
             label, line = words[first], line.split(None, 1)[1] if " " in line.strip() else ""
         values = src.numbers(i, line)
         names = [c for c in cols if not (label and c[0] == "id")]
+        tcol = [n for n, _ in names].index("time") if any(n == "time" for n, _ in names) \
+            else -1
+        if len(values) != len(names) and 0 <= tcol < len(values):
+            new_time(values[tcol], i)     # a cut last row drops its own record, no other
         if len(values) != len(names):
             raise src.error(i, f"expected {len(names)} values "
                                f"({' '.join(n for n, _ in names)}), found {len(values)}")
@@ -922,8 +926,8 @@ def _parse_sleout(src: _Source) -> TimeHistory:
     per interface (id, then the values under those titles) and the ``summary`` block.
 
     Side titles ``slave``/``master`` (older files) and ``surfa``/``surfb`` (R16) name the
-    same columns. A row with fewer values than titles (a single-sided interface in LSTC's
-    2002 converter, which prints the slave value only) fills the titles from the left.
+    same columns. A row holds one value per title, or one value only (a single-sided
+    interface in LSTC's 2002 converter, which prints the slave value alone).
     """
     fmt = src.fmt
     recs = _Records(src)
@@ -973,9 +977,9 @@ def _parse_sleout(src: _Source) -> TimeHistory:
         if not cols:
             raise src.error(i, "sleout interface row before a '#  slave  master' title row")
         values = src.numbers(i, row.group("rest"))
-        if not values or len(values) > len(cols):
-            raise src.error(i, f"expected 1 to {len(cols)} values "
-                               f"({' '.join(n for n, _ in cols)}), found {len(values)}")
+        if len(values) not in (1, len(cols)):   # 1: a single-sided interface (2002 l2a)
+            raise src.error(i, f"expected {len(cols)} values "
+                               f"({' '.join(n for n, _ in cols)}) or 1, found {len(values)}")
         for (name, dim), v in zip(cols, values, strict=False):
             recs.put(name, dim, int(row.group("id")), v, i)
 
@@ -1045,12 +1049,16 @@ def _parse_swforc(src: _Source) -> TimeHistory:
             recs.put(name, dim, ent, to_float(km.group("val")), i)
             seen.add(name)
         plain = _SW_KEYED.sub(lambda x: " " * len(x.group(0)), rest)
+        left = re.sub(_NUM, " ", plain).strip()
+        if left:
+            raise src.error(i, f"swforc text {left[:20]!r} after the id is neither a value "
+                               "nor a 'failure time=' / 'fcmx= t=' pair")
         for nm in re.finditer(_NUM, plain):
             end = base + nm.end()
             if not ends:
                 raise src.error(i, "swforc value after the id but no column titles")
             near = min(ends, key=lambda e: abs(e[0] - end))
-            if abs(near[0] - end) > 6:
+            if abs(near[0] - end) > 2:      # the converter right-aligns under the title
                 raise src.error(i, f"swforc value at column {end} under no title "
                                    f"({', '.join(n for _, n, _ in ends)})")
             recs.put(near[1], near[2], ent, to_float(nm.group(0)), i)
