@@ -464,6 +464,32 @@ def test_swforc_real_r6_binout_matches_ascii_names(shared_fixtures):
     assert not any(c.model_units for c in si.channels.values())
 
 
+def test_swforc_ascii_of_the_real_r6_binout_reads_back_equal(tmp_path, shared_fixtures):
+    """A second formulation: the real binout's values, printed in the converter's layout for
+    constraint welds (type 0: the length only when > 0), read back by the ASCII reader."""
+    from parafsi.postprocess._binout import read_binout
+
+    b = read_binout(shared_fixtures / "qd-cae__qd-cae-python/test/binout")["swforc"]
+    ids = b.channel("axial_force").ids.tolist()
+    welds = {wid: {"axial": b.channel("axial_force").column(wid),
+                   "shear": b.channel("shear_force").column(wid),
+                   "length": b.channel("length").column(wid),
+                   "rmom": b.channel("resultant_moment").column(wid),
+                   "failure": b.channel("failure").column(wid)} for wid in ids}
+    path = W.swforc(tmp_path / "swforc", b.time, welds, kind="constraint/weld  ID ")
+    a = read_ascii(path)
+    assert a.time == pytest.approx(b.time, rel=1e-5, abs=1e-12)      # E13.5 print
+    for name in ("axial_force", "shear_force", "resultant_moment"):
+        assert a.channel(name).ids.tolist() == ids
+        assert a.channel(name).values == pytest.approx(b.channel(name).values, rel=1e-5,
+                                                       abs=1e-12)
+    printed = b.channel("length").values > 0.0
+    assert a.channel("length").values[printed] == pytest.approx(
+        b.channel("length").values[printed], rel=1e-5)
+    assert np.isnan(a.channel("length").values[~printed]).all()     # not printed by l2a
+    assert printed.any() and (~printed).any()
+
+
 def test_deforc_translational_and_rotational_springs(tmp_path):
     f = np.array([[0.0, 0.0, -1.0], [0.0, 0.0, -2.0], [0.0, 0.0, -3.0]])
     path = W.deforc(tmp_path / "deforc", T3, {101: (f, np.array([0.0, 0.1, 0.2])),

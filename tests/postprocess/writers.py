@@ -395,7 +395,9 @@ def swforc(path: Path, times, welds: dict[int, dict[str, np.ndarray]], *,
     """welds: id -> {"axial","shear","length"[,"rmom"],"failure"(0/1)[,"ftime"]} over time.
 
     ``l2a``: the later converter (``failure`` column, ``rslt moment``, ``torsion`` titles);
-    ``l2a2002``: the 2002 converter (``time ... length`` only, blank failure field)."""
+    ``l2a2002``: the 2002 converter (``time ... length`` only, blank failure field).
+    ``kind``: the type text before the id (``"constraint/weld  ID "`` prints the length only
+    when it is > 0, as l2a does)."""
     new = layout == "l2a"
     lines = l2a_header() if new else l2a_header(version="(version ls971)")
     for k, t in enumerate(times):
@@ -413,6 +415,10 @@ def swforc(path: Path, times, welds: dict[int, dict[str, np.ndarray]], *,
                    f"    {kind}{wid:8d}")
             if failed:
                 row += f"               failure time={e(q['ftime'][k], 12, 4)}"
+            elif kind.startswith("constraint"):
+                # l2a: the length only when > 0, then the resultant moment
+                row += e(q["length"][k], 13, 5) if q["length"][k] > 0.0 else ""
+                row += e(q["rmom"][k], 13, 5) if new and "rmom" in q else ""
             else:
                 row += e(q["length"][k], 13, 5)
                 if new:

@@ -1053,10 +1053,20 @@ def _parse_swforc(src: _Source) -> TimeHistory:
         if left:
             raise src.error(i, f"swforc text {left[:20]!r} after the id is neither a value "
                                "nor a 'failure time=' / 'fcmx= t=' pair")
-        for nm in re.finditer(_NUM, plain):
+        nums = list(re.finditer(_NUM, plain))
+        # LSTC prints a constraint/weld's length only when it is > 0, its resultant moment
+        # always (when the run has one): a lone value is the moment, printed in the length
+        # field
+        lone_moment = (len(nums) == 1 and m.group("type").lower().startswith("constraint")
+                       and any(n == f["rslt moment"][0] for _, n, _ in ends))
+        for nm in nums:
             end = base + nm.end()
             if not ends:
                 raise src.error(i, "swforc value after the id but no column titles")
+            if lone_moment:
+                recs.put(*f["rslt moment"], ent, to_float(nm.group(0)), i)
+                seen.add(f["rslt moment"][0])
+                continue
             near = min(ends, key=lambda e: abs(e[0] - end))
             if abs(near[0] - end) > 2:      # the converter right-aligns under the title
                 raise src.error(i, f"swforc value at column {end} under no title "
