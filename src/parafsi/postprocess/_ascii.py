@@ -1119,7 +1119,8 @@ def _parse_ncforc(src: _Source) -> TimeHistory:
         if prefix is None:
             raise src.error(i, "ncforc value row before a 'forces (t= ...) for interface' "
                                "banner")
-        if row and len(src.numbers(i, row.group("rest"))) == len(force_cols):
+        vals = parse_numbers(row.group("rest"))[0] if row else []
+        if row and len(vals) == len(force_cols):
             node = int(row.group("id"))
             for (name, dim), v in zip(force_cols, src.numbers(i, row.group("rest")),
                                       strict=True):
