@@ -230,8 +230,10 @@ def test_job_array_runs_under_slurm(tmp_path):
     result = write_sweep(load_sweep(toml), out)
     dyna = _exe(tmp_path / "fake_dyna", FAKE_DYNA)
     env = {**os.environ, "LSDYNA": str(dyna)}
-    r = subprocess.run(["sbatch", "--wait", str(result.scripts.submit_sbatch)], env=env,
-                       capture_output=True, text=True, timeout=300)
+    # submitted from the sweep folder, as the docs say (cd OUT && sbatch submit.sbatch): the
+    # script holds no path, so the folder can be moved to the cluster first
+    r = subprocess.run(["sbatch", "--wait", result.scripts.submit_sbatch.name], env=env,
+                       cwd=out, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     for c in result.cases:
         assert NORMAL_TERMINATION in (out / c.case_id / "d3hsp").read_text()
