@@ -36,8 +36,13 @@ def _wind():
 
 
 def test_seed_inertia_formulas():
+    # the thin inflated cap (a CanopyParams without the mesh's mass properties)
+    import dataclasses
+
     s = paper_system()
-    c, p = s.canopy, s.payload
+    c = dataclasses.replace(s.canopy, centre_of_mass_to_hinge_m=None,
+                            inertia_transverse_kg_m2=None, inertia_axial_kg_m2=None)
+    p = s.payload
     r0 = 0.326 * D0_M
     # Eq. (20) with H0 = R0: (1/3) m 2 R0^2 - m (0.163 D0)^2 = (5/12) m R0^2
     assert c.inertia_kg_m2[0] == pytest.approx(5.0 / 12.0 * c.mass_kg * r0**2, rel=1e-12)
@@ -49,6 +54,12 @@ def test_seed_inertia_formulas():
     assert c.cg_to_hinge_m == pytest.approx(0.163 * D0_M + math.sqrt(2.72**2 - r0**2),
                                             rel=1e-12)
     assert c.cg_to_hinge_m == pytest.approx(3.01, abs=0.01)
+    # the case's canopy takes the mesh's centre of mass, the cap's centroid stays the
+    # aerodynamic reference point and the centre of curvature the apparent-mass centre
+    assert s.canopy.cg_to_hinge_m != pytest.approx(c.cg_to_hinge_m, rel=0.1)
+    assert s.canopy.hinge_to_aero_point_m == pytest.approx(c.cg_to_hinge_m, rel=1e-12)
+    assert s.canopy.cg_to_hinge_m - s.canopy.cg_to_apparent_centre_m == pytest.approx(
+        math.sqrt(2.72**2 - r0**2), rel=1e-12)             # R0 = H0: centre on the skirt plane
 
 
 def test_impact_independent_of_tolerance():

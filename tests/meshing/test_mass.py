@@ -3,6 +3,7 @@ closed forms, and the descent model taking them."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 
@@ -114,3 +115,117 @@ def test_override_far_from_the_mesh_warns_with_both_numbers(seed):
         assert descent_masses(near, m)["line_source"] == "case"
     with pytest.warns(UserWarning, match="line_mass_kg"):
         descent_masses(cfg.with_value("descent.line_mass_kg", 0.5), m)
+
+
+def _quadrature_mass_properties(m, cfg, parts):
+    """Mass, centre of mass and inertia of ``parts`` by 3x3 (shells) and 3-point (lines)
+    Gauss quadrature on the isoparametric elements: a formulation independent of
+    :func:`mass_properties`' triangle and segment moments, exact for the planar quads and
+    straight segments of the constructed shape."""
+    f, t, ln = cfg.fabric, cfg.tapes, cfg.lines
+    rho = {"disk": f.density_kg_m3 * f.thickness_m, "band": f.density_kg_m3 * f.thickness_m,
+           "tapes": t.radial_mass_per_length_kg_m, "ring_tapes": t.ring_mass_per_length_kg_m,
+           "lines": ln.density_kg_m3 * ln.cross_section_area_m2}
+    g, w = np.polynomial.legendre.leggauss(3)
+    pts = m.reference_points_m
+    mass, first, second = 0.0, np.zeros(3), np.zeros((3, 3))
+    for name in parts:
+        x = pts[m.part(name).cells]
+        for gi, wi in zip(g, w, strict=True):
+            if x.shape[1] == 2:                          # 2-node element, xi in [-1, 1]
+                p = 0.5 * (1 - gi) * x[:, 0] + 0.5 * (1 + gi) * x[:, 1]
+                jac = 0.5 * np.linalg.norm(x[:, 1] - x[:, 0], axis=1)
+                wts = rho[name] * wi * jac
+                mass += wts.sum()
+                first += wts @ p
+                second += np.einsum("n,ni,nj->ij", wts, p, p)
+                continue
+            for gj, wj in zip(g, w, strict=True):
+                n = 0.25 * np.array([(1 - gi) * (1 - gj), (1 + gi) * (1 - gj),
+                                     (1 + gi) * (1 + gj), (1 - gi) * (1 + gj)])
+                dxi = 0.25 * np.array([-(1 - gj), (1 - gj), (1 + gj), -(1 + gj)])
+                deta = 0.25 * np.array([-(1 - gi), -(1 + gi), (1 + gi), (1 - gi)])
+                p = np.einsum("k,nki->ni", n, x)
+                jac = np.linalg.norm(np.cross(np.einsum("k,nki->ni", dxi, x),
+                                              np.einsum("k,nki->ni", deta, x)), axis=1)
+                wts = rho[name] * wi * wj * jac
+                mass += wts.sum()
+                first += wts @ p
+                second += np.einsum("n,ni,nj->ij", wts, p, p)
+    com = first / mass
+    s_c = second - mass * np.outer(com, com)
+    return mass, com, np.trace(s_c) * np.eye(3) - s_c
+
+
+def test_descent_model_takes_the_mesh_centre_of_mass_and_inertia(seed):
+    # The descent model's canopy body is cloth, tapes and lines (its mass m_s includes the
+    # lines), in the constructed shape; computed here by quadrature from the mesh parts.
+    cfg, m = seed
+    mass, com, inertia = _quadrature_mass_properties(m, cfg, (*CANOPY_PARTS, "lines"))
+    hinge = m.reference_points_m[m.node_set("confluence")[0]]
+    canopy = DescentSystem.from_case(cfg).canopy
+    assert canopy.mass_kg == pytest.approx(mass, rel=1e-12)
+    assert canopy.cg_to_hinge_m == pytest.approx(com[2] - hinge[2], rel=1e-12)
+    transverse, axial = canopy.inertia_kg_m2
+    assert transverse == pytest.approx(inertia[0, 0], rel=1e-12)
+    assert transverse == pytest.approx(inertia[1, 1], rel=1e-12)
+    assert axial == pytest.approx(inertia[2, 2], rel=1e-12)
+    # the lines pull the centre of mass toward the hinge and raise the transverse inertia
+    cloth = mass_properties(m, cfg, parts=CANOPY_PARTS)
+    assert canopy.cg_to_hinge_m < cloth.centre_of_mass_m[2] - hinge[2]
+    assert transverse > 2 * cloth.inertia_kg_m2[0, 0]
+    # the aerodynamics and the apparent mass stay on the inflated cap, fixed to the hinge
+    cap = dataclasses.replace(canopy, centre_of_mass_to_hinge_m=None,
+                              inertia_transverse_kg_m2=None, inertia_axial_kg_m2=None)
+    for c in (canopy, cap):
+        assert c.cg_to_hinge_m - c.cg_to_apparent_centre_m == pytest.approx(
+            cap.cg_to_hinge_m - cap.cg_to_apparent_centre_m, rel=1e-12)
+        assert c.cg_to_hinge_m - c.cg_to_aero_point_m == pytest.approx(
+            cap.hinge_to_aero_point_m, rel=1e-12)
+    assert cap.cg_to_aero_point_m == 0.0
+
+
+def test_centre_of_mass_and_inertia_overrides_warn_with_both_numbers(seed):
+    cfg, m = seed
+    built = descent_masses(cfg, m)
+    for key, unit in (("canopy_cg_to_hinge_m", "m"),
+                      ("canopy_inertia_transverse_kg_m2", "kg m2"),
+                      ("canopy_inertia_axial_kg_m2", "kg m2")):
+        value = float(built[key])
+        near = cfg.with_value(f"descent.{key}", 1.08 * value)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            got = descent_masses(near, m)
+        assert got[key] == pytest.approx(1.08 * value, rel=1e-15)
+        assert got[key.removesuffix("_m").removesuffix("_kg_m2") + "_source"] == "case"
+        far = cfg.with_value(f"descent.{key}", 1.5 * value)
+        with pytest.warns(UserWarning, match=rf"\[descent\] {key} = {1.5 * value:.4g} {unit} "
+                                             rf"differs from the built parachute's .* "
+                                             rf"{value:.4g} {unit} by 50 %"):
+            system = DescentSystem.from_case(far)
+        field = {"canopy_cg_to_hinge_m": system.canopy.cg_to_hinge_m,
+                 "canopy_inertia_transverse_kg_m2": system.canopy.inertia_kg_m2[0],
+                 "canopy_inertia_axial_kg_m2": system.canopy.inertia_kg_m2[1]}[key]
+        assert field == pytest.approx(1.5 * value, rel=1e-15)
+        assert built[key.removesuffix("_m").removesuffix("_kg_m2") + "_source"] == "mesh"
+
+
+def test_mass_override_scales_the_built_distribution(seed):
+    # A heavier cloth on the same shape: the centre of mass moves toward the cloth and the
+    # inertia follows the scaled parts, by the parallel-axis sum (computed here directly).
+    cfg, m = seed
+    cloth = mass_properties(m, cfg, parts=CANOPY_PARTS)
+    lines = mass_properties(m, cfg, parts=("lines",))
+    with pytest.warns(UserWarning, match="canopy_mass_kg"):
+        got = descent_masses(cfg.with_value("descent.canopy_mass_kg", 2 * cloth.mass_kg), m)
+    m1, m2 = 2 * cloth.mass_kg, lines.mass_kg
+    z1, z2 = cloth.centre_of_mass_m[2], lines.centre_of_mass_m[2]
+    z = (m1 * z1 + m2 * z2) / (m1 + m2)
+    assert got["canopy_cg_to_hinge_m"] == pytest.approx(z, rel=1e-12)
+    ixx = (2 * cloth.inertia_kg_m2[0, 0] + lines.inertia_kg_m2[0, 0]
+           + m1 * (z1 - z)**2 + m2 * (z2 - z)**2)
+    assert got["canopy_inertia_transverse_kg_m2"] == pytest.approx(ixx, rel=1e-12)
+    assert got["canopy_inertia_axial_kg_m2"] == pytest.approx(
+        2 * cloth.inertia_kg_m2[2, 2] + lines.inertia_kg_m2[2, 2], rel=1e-12)
+    # nothing overridden but the mass: no warning about the centre of mass or inertia
+    assert got["canopy_cg_to_hinge_source"] == got["canopy_inertia_axial_source"] == "mesh"

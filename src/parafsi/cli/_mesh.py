@@ -147,7 +147,12 @@ def _summary(report: dict, out: Path, elapsed_s: float) -> list[str]:
         f"  mass     parachute {mass['mass_kg']:.4f} kg ("
         + ", ".join(f"{k} {v:.3f}" for k, v in mass["part_mass_kg"].items())
         + f"); descent model canopy {dm['canopy_mass_kg']:.4f} kg ({dm['canopy_source']}), "
-        f"lines {dm['line_mass_kg']:.4f} kg ({dm['line_source']})")
+        f"lines {dm['line_mass_kg']:.4f} kg ({dm['line_source']}), centre of mass "
+        f"{dm['canopy_cg_to_hinge_m']:.4f} m from the confluence point "
+        f"({dm['canopy_cg_to_hinge_source']}), inertia transverse "
+        f"{dm['canopy_inertia_transverse_kg_m2']:.4f} / axial "
+        f"{dm['canopy_inertia_axial_kg_m2']:.4f} kg m2 "
+        f"({dm['canopy_inertia_transverse_source']}/{dm['canopy_inertia_axial_source']})")
     lay = report["layers_per_cell"]
     if lay is not None:
         dist = ", ".join(f"{k}: {v}" for k, v in lay["distribution"].items())

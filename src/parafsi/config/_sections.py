@@ -641,6 +641,18 @@ class DescentSection(Section):
                                        doc="Suspension-line mass; default: the built "
                                            "mesh's (length x section x density); an "
                                            "override > 10 % off warns.")
+    canopy_cg_to_hinge_m: float | None = param(
+        None, unit="m", rule="optional_positive",
+        doc="Canopy + lines centre of mass to the confluence point along the canopy axis; "
+            "default: the built mesh's (constructed shape); an override > 10 % off warns.")
+    canopy_inertia_transverse_kg_m2: float | None = param(
+        None, unit="kg m2", rule="optional_positive",
+        doc="Canopy + lines inertia about a transverse axis through their centre of mass; "
+            "default: the built mesh's; an override > 10 % off warns.")
+    canopy_inertia_axial_kg_m2: float | None = param(
+        None, unit="kg m2", rule="optional_positive",
+        doc="Canopy + lines inertia about the canopy axis; default: the built mesh's; an "
+            "override > 10 % off warns.")
     inflated_radius_d0: float = param(0.326, unit="D0", rule="positive",
                                       doc="R0 / D0, projected radius (Knacke Dp/D0 = 0.65; "
                                           "the seed's Eq. (20) term 0.163 D0 = R0 / 2).")

@@ -65,6 +65,7 @@ from .state import (
     P_Z_CN,
     P_Z_CT,
     P_Z_OPEN,
+    P_ZA,
     P_ZC,
 )
 
@@ -405,9 +406,12 @@ def canopy_stage(t, y, par, aero, aero_q, opening, wind_h, wind_ne, turb, dy, a,
     rho_c = (0.0, 0.0, par[P_ZC])
     ms, mw = par[P_MS], par[P_MW]
 
-    # canopy CG kinematics and air-relative velocities
+    # canopy CG kinematics and air-relative velocities; the air (density, wind) is taken at
+    # the inflated cap's centroid rho_a from the CG (the CG itself when P_ZA = 0)
+    rho_a = (0.0, 0.0, par[P_ZA])
     vs = sub(vel, mv(rs, cross(ws, rho_s)))
-    hs = -(y[2] - mv(rs, rho_s)[2])
+    va = add(vs, mv(rs, cross(ws, rho_a)))
+    hs = -(y[2] - mv(rs, sub(rho_s, rho_a))[2])
     rho_air, drho_dh = density(hs, par)
     wind_s = wind_at(hs, wind_h, wind_ne, turb, par)
     u = mtv(rs, sub(vs, wind_s))
@@ -415,7 +419,7 @@ def canopy_stage(t, y, par, aero, aero_q, opening, wind_h, wind_ne, turb, dy, a,
 
     # inflation: drag-area and apparent-mass ratios
     rd, ra, ra_dot = opening_at(t, par, opening)
-    dfac = drho_dh * (-vs[2]) * ra + rho_air * ra_dot
+    dfac = drho_dh * (-va[2]) * ra + rho_air * ra_dot
     m_ax, m_lat = rho_air * par[P_MA_AX] * ra, rho_air * par[P_MA_LAT] * ra
     j_t, j_a = rho_air * par[P_JA_T] * ra, rho_air * par[P_JA_A] * ra
     amass = (m_lat, m_lat, m_ax)
@@ -423,26 +427,28 @@ def canopy_stage(t, y, par, aero, aero_q, opening, wind_h, wind_ne, turb, dy, a,
     jc = (j_t, j_t, j_a)
     jc_dot = (par[P_JA_T] * dfac, par[P_JA_T] * dfac, par[P_JA_A] * dfac)
 
-    # canopy aerodynamics at the CG (total angle of attack of u, rates included via vs)
-    sp2 = dot(u, u)
+    # canopy aerodynamics at the inflated cap's centroid (total angle of attack of its
+    # air-relative velocity ua, rates included; ua = u when the CG is the cap's, P_ZA = 0)
+    ua = add(u, cross(ws, rho_a))
+    sp2 = dot(ua, ua)
     f_aero = (0.0, 0.0, 0.0)
     m_aero = (0.0, 0.0, 0.0)
     if sp2 > 0.0:
         speed = math.sqrt(sp2)
-        lat = math.sqrt(u[0] * u[0] + u[1] * u[1])
-        alpha = math.atan2(lat, u[2])
+        lat = math.sqrt(ua[0] * ua[0] + ua[1] * ua[1])
+        alpha = math.atan2(lat, ua[2])
         qdyn = 0.5 * rho_air * sp2
         ct, cn, cm = coefficients(alpha, qdyn, par, aero, aero_q)
         qs0 = qdyn * par[P_S0] * rd
         if lat > 1e-12 * speed:
-            nx, ny = u[0] / lat, u[1] / lat
+            nx, ny = ua[0] / lat, ua[1] / lat
         else:
             nx, ny = 0.0, 0.0
         f_aero = (-qs0 * cn * nx, -qs0 * cn * ny, -qs0 * ct)
         mc = qs0 * par[P_D0] * cm
         m_aero = add((-mc * ny, mc * nx, 0.0), cross(rho_s, f_aero))
         if par[P_MUNK] != 0.0:
-            m_aero = add(m_aero, cross(u, diagmul(amass, u)))
+            m_aero = add(m_aero, cross(ua, diagmul(amass, ua)))
 
     # payload aerodynamics (optional) at its CG
     f_pay = (0.0, 0.0, 0.0)

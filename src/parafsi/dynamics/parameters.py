@@ -5,13 +5,17 @@ it), as derived in docs/dynamics.md:
 
 * inflated canopy: a spherical cap of projected radius R0 and height H0 (the seed: "resembles a
   hemisphere"; R0 = H0 = 0.326 D0 gives the seed's 0.163 D0 = R0/2 centroid term in Eq. (20));
-* canopy CG (thin shell) H0/2 above the skirt plane; lines of length l_s from the skirt rim
-  (radius R0) to the hinge, so CG -> hinge ``L_s = H0/2 + sqrt(l_s^2 - R0^2)``;
+* lines of length l_s from the skirt rim (radius R0) to the hinge; the cap's centroid (thin
+  shell) H0/2 above the skirt plane, ``H0/2 + sqrt(l_s^2 - R0^2)`` from the hinge: the point
+  whose air-relative velocity gives the angle of attack;
 * apparent mass attached at the cap's centre of curvature, radius ``Rc = (R0^2 + H0^2)/(2 H0)``
-  below the apex, i.e. ``Rc - H0/2`` from the CG toward the hinge (potential flow: no
+  below the apex, ``sqrt(l_s^2 - R0^2) + H0 - Rc`` from the hinge (potential flow: no
   translation-rotation coupling and zero rotational added inertia about that point);
-* canopy inertia about its CG, seed Eq. (20): transverse ``m (R0^2 + H0^2)/3 - m (H0/2)^2``,
-  axial ``2 m R0^2 / 3``;
+* physical mass properties of canopy + lines: centre of mass ``L_s`` from the hinge and
+  inertia about it as built (:meth:`DescentSystem.from_case`: the mesh,
+  :func:`parafsi.meshing.mass.descent_masses`) or given; when not given, those of the cap
+  (thin shell): ``L_s`` = the centroid's distance and seed Eq. (20), transverse
+  ``m (R0^2 + H0^2)/3 - m (H0/2)^2``, axial ``2 m R0^2 / 3``;
 * payload: homogeneous cylinder, seed Eq. (10), CG ``riser + h/2`` below the hinge.
 """
 
@@ -73,6 +77,14 @@ class CanopyParams:
     apparent_inertia_coefficient : float, default: 0.0
         Transverse apparent inertia about the apparent-mass centre / (rho R0^5) [-]
         (exactly 0 for a spherical cap in potential flow).
+    centre_of_mass_to_hinge_m : float, optional
+        L_s, canopy + lines centre of mass to the confluence point along the canopy axis [m];
+        default: the inflated cap's centroid, ``H0/2 + sqrt(l_s^2 - R0^2)``.
+    inertia_transverse_kg_m2 : float, optional
+        Canopy + lines inertia about a transverse axis through the centre of mass [kg m2];
+        default: seed Eq. (20), ``m (R0^2 + H0^2)/3 - m (H0/2)^2``.
+    inertia_axial_kg_m2 : float, optional
+        Same about the canopy axis [kg m2]; default: ``2 m R0^2 / 3``.
     """
 
     nominal_diameter_m: float
@@ -84,12 +96,20 @@ class CanopyParams:
     apparent_mass_axial_coefficient: float = HEMISPHERE_AXIAL_COEFFICIENT
     apparent_mass_lateral_coefficient: float = HEMISPHERE_LATERAL_COEFFICIENT
     apparent_inertia_coefficient: float = 0.0
+    centre_of_mass_to_hinge_m: float | None = None
+    inertia_transverse_kg_m2: float | None = None
+    inertia_axial_kg_m2: float | None = None
 
     def __post_init__(self) -> None:
         for name, unit in (("nominal_diameter_m", "m"), ("reference_area_m2", "m2"),
                            ("mass_kg", "kg"), ("inflated_radius_m", "m"),
                            ("inflated_height_m", "m"), ("line_length_m", "m")):
             check_positive("CanopyParams", name, getattr(self, name), unit=unit)
+        for name, unit in (("centre_of_mass_to_hinge_m", "m"),
+                           ("inertia_transverse_kg_m2", "kg m2"),
+                           ("inertia_axial_kg_m2", "kg m2")):
+            if getattr(self, name) is not None:
+                check_positive("CanopyParams", name, getattr(self, name), unit=unit)
         for name in ("apparent_mass_axial_coefficient", "apparent_mass_lateral_coefficient",
                      "apparent_inertia_coefficient"):
             check_nonnegative("CanopyParams", name, getattr(self, name))
@@ -105,22 +125,54 @@ class CanopyParams:
         return self.riser_length_m + self.height_m
 
     @property
-    def cg_to_hinge_m(self) -> float:
-        """L_s: canopy CG to the confluence point [m]."""
+    def _skirt_to_hinge_m(self) -> float:
+        """Inflated skirt plane to the confluence point [m]."""
+        return math.sqrt(self.line_length_m**2 - self.inflated_radius_m**2)
+
+    @property
+    def hinge_to_aero_point_m(self) -> float:
+        """Confluence point to the inflated cap's centroid (thin shell, H0/2 above the skirt
+        plane), where the angle of attack is taken [m]."""
+        return 0.5 * self.inflated_height_m + self._skirt_to_hinge_m
+
+    @property
+    def hinge_to_apparent_centre_m(self) -> float:
+        """Confluence point to the cap's centre of curvature [m]."""
         r0, h0 = self.inflated_radius_m, self.inflated_height_m
-        return 0.5 * h0 + math.sqrt(self.line_length_m**2 - r0**2)
+        return self._skirt_to_hinge_m + h0 - (r0**2 + h0**2) / (2.0 * h0)
+
+    @property
+    def cg_to_hinge_m(self) -> float:
+        """L_s: canopy + lines centre of mass to the confluence point [m]."""
+        if self.centre_of_mass_to_hinge_m is not None:
+            return self.centre_of_mass_to_hinge_m
+        return self.hinge_to_aero_point_m
 
     @property
     def cg_to_apparent_centre_m(self) -> float:
-        """Canopy CG to the centre of curvature, toward the hinge [m]."""
-        r0, h0 = self.inflated_radius_m, self.inflated_height_m
-        return (r0**2 + h0**2) / (2.0 * h0) - 0.5 * h0
+        """Canopy CG to the centre of curvature, toward the hinge [m] (negative when the
+        centre lies beyond the CG, seen from the hinge)."""
+        if self.centre_of_mass_to_hinge_m is None:
+            r0, h0 = self.inflated_radius_m, self.inflated_height_m
+            return (r0**2 + h0**2) / (2.0 * h0) - 0.5 * h0
+        return self.cg_to_hinge_m - self.hinge_to_apparent_centre_m
+
+    @property
+    def cg_to_aero_point_m(self) -> float:
+        """Canopy CG to the cap's centroid, toward the hinge [m] (0 for the cap's CG)."""
+        if self.centre_of_mass_to_hinge_m is None:
+            return 0.0
+        return self.cg_to_hinge_m - self.hinge_to_aero_point_m
 
     @property
     def inertia_kg_m2(self) -> tuple[float, float]:
-        """(transverse, axial) inertia about the CG, seed Eq. (20) [kg m2]."""
+        """(transverse, axial) inertia about the CG [kg m2]: as given, else seed Eq. (20)."""
         m, r0, h0 = self.mass_kg, self.inflated_radius_m, self.inflated_height_m
-        return m * (r0**2 + h0**2) / 3.0 - m * (0.5 * h0) ** 2, 2.0 * m * r0**2 / 3.0
+        trans = (m * (r0**2 + h0**2) / 3.0 - m * (0.5 * h0) ** 2
+                 if self.inertia_transverse_kg_m2 is None else self.inertia_transverse_kg_m2)
+        axial = (2.0 * m * r0**2 / 3.0 if self.inertia_axial_kg_m2 is None
+                 else self.inertia_axial_kg_m2)
+        return trans, axial
 
     def apparent_mass_kg(self, density_kg_m3: float) -> tuple[float, float]:
         """(axial, lateral) apparent mass at full inflation [kg]."""
@@ -278,17 +330,22 @@ class DescentSystem:
     @classmethod
     def from_case(cls, case) -> DescentSystem:
         """Build from a :class:`parafsi.config.CaseConfig` (its canopy, lines, payload and
-        descent sections). The canopy + lines mass is the built mesh's
-        (:func:`parafsi.meshing.mass.descent_masses`) unless ``[descent] canopy_mass_kg`` /
-        ``line_mass_kg`` override it; the centre of mass and inertia follow the inflated
-        spherical cap of that mass (the flying shape, not the constructed one)."""
+        descent sections). The canopy + lines mass, centre of mass and inertia are the built
+        mesh's (constructed shape; :func:`parafsi.meshing.mass.descent_masses`) unless
+        ``[descent] canopy_mass_kg``, ``line_mass_kg``, ``canopy_cg_to_hinge_m``,
+        ``canopy_inertia_transverse_kg_m2`` / ``canopy_inertia_axial_kg_m2`` override them;
+        the aerodynamics and the apparent mass stay on the inflated cap."""
         from ..meshing.mass import descent_masses
 
         d, geo, pay = case.descent, case.geometry, case.payload
         d0 = geo.nominal_diameter_m
+        mass = descent_masses(case)
         canopy = CanopyParams(
             nominal_diameter_m=d0, reference_area_m2=geo.nominal_area_m2,
-            mass_kg=float(descent_masses(case)["mass_kg"]),
+            mass_kg=float(mass["mass_kg"]),
+            centre_of_mass_to_hinge_m=float(mass["canopy_cg_to_hinge_m"]),
+            inertia_transverse_kg_m2=float(mass["canopy_inertia_transverse_kg_m2"]),
+            inertia_axial_kg_m2=float(mass["canopy_inertia_axial_kg_m2"]),
             inflated_radius_m=d.inflated_radius_d0 * d0,
             inflated_height_m=d.inflated_height_d0 * d0, line_length_m=case.lines.length_m,
             apparent_mass_axial_coefficient=d.apparent_mass_axial_coefficient,

@@ -64,6 +64,7 @@ from .state import (
     P_TAU_MAX,
     P_TURB_DH,
     P_Z0,
+    P_ZA,
     P_ZC,
 )
 from .wind import PerturbationField, WindProfile
@@ -222,6 +223,7 @@ def build_inputs(system: DescentSystem, aero: Any, *, wind: WindProfile | None =
     par[P_IS_T], par[P_IS_A] = cp.inertia_kg_m2
     par[P_LS] = cp.cg_to_hinge_m
     par[P_ZC] = cp.cg_to_apparent_centre_m
+    par[P_ZA] = cp.cg_to_aero_point_m
     r0 = cp.inflated_radius_m
     par[P_MA_AX] = cp.apparent_mass_axial_coefficient * r0**3
     par[P_MA_LAT] = cp.apparent_mass_lateral_coefficient * r0**3
@@ -440,9 +442,10 @@ def system_energy(inputs: KernelInputs, t: float, y: ArrayLike) -> float:
     vs = y[3:6] - rs @ np.cross(ws, rho_s)
     vw = y[3:6] - rw @ np.cross(ww, rho_w)
     xs, xw = y[0:3] - rs @ rho_s, y[0:3] - rw @ rho_w
-    rho_air, _ = kn.density(-xs[2], par)
+    h_air = -(xs + rs @ np.array([0, 0, par[P_ZA]]))[2]       # the air at the cap's centroid
+    rho_air, _ = kn.density(h_air, par)
     _, ra, _ = kn.opening_at(t, par, inputs.aero.opening)
-    wind = np.array(kn.wind_at(-xs[2], inputs.wind_h, inputs.wind_ne, inputs.turb, par))
+    wind = np.array(kn.wind_at(h_air, inputs.wind_h, inputs.wind_ne, inputs.turb, par))
     uc = rs.T @ (vs - wind) + np.cross(ws, rho_c)
     amass = rho_air * ra * np.array([par[P_MA_LAT], par[P_MA_LAT], par[P_MA_AX]])
     jc = rho_air * ra * np.array([par[P_JA_T], par[P_JA_T], par[P_JA_A]])

@@ -41,7 +41,7 @@ I_WS = 17
 
 # --- parameter vector layout -------------------------------------------------------------
 P_MS = 0            # canopy + lines mass [kg]
-P_IS_T = 1          # canopy transverse inertia about its CG, seed Eq. (20) [kg m2]
+P_IS_T = 1          # canopy transverse inertia about its CG (mesh or Eq. (20)) [kg m2]
 P_IS_A = 2          # canopy axial inertia about its CG [kg m2]
 P_LS = 3            # canopy CG -> hinge distance along z_s [m]
 P_ZC = 4            # canopy CG -> apparent-mass centre along z_s [m]
@@ -76,7 +76,8 @@ P_MODEL = 32        # 0: 9-DOF, 1: 6-DOF (locked hinge), 2: 9-DOF with the hinge
 P_QGAIN = 33        # quaternion norm-restoring gain [1/s]
 P_TURB_DH = 34      # altitude step of the turbulence grid [m] (0: no turbulence)
 P_FILL_N = 35       # fill constant n [-]
-N_PAR = 36
+P_ZA = 36           # canopy CG -> aerodynamic reference point (inflated cap centroid) along z_s [m]
+N_PAR = 37
 
 MODEL_9DOF = 0
 MODEL_6DOF = 1

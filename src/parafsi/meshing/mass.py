@@ -3,8 +3,10 @@
 One parachute, one mass: the deck's cloth (shell area x fabric density x thickness), tapes
 (length x mass per length) and lines (length x density x section) are the numbers the
 descent model uses unless the case overrides them (``[descent] canopy_mass_kg``,
-``line_mass_kg``); :func:`descent_masses` resolves that and warns when an override differs
-from the built parachute by more than :data:`MASS_MISMATCH_WARNING` (10 %).
+``line_mass_kg``), and so are their centre of mass and inertia (constructed shape; keys
+``canopy_cg_to_hinge_m``, ``canopy_inertia_transverse_kg_m2``,
+``canopy_inertia_axial_kg_m2``); :func:`descent_masses` resolves that and warns when an
+override differs from the built parachute by more than :data:`MASS_MISMATCH_WARNING` (10 %).
 
 Every integral is exact for the mesh: a shell is split into triangles, whose first and
 second moments are ``A (v0 + v1 + v2) / 3`` and ``A / 12 (sum_k v_k v_k^T + S S^T)`` with
@@ -31,8 +33,8 @@ __all__ = ["CANOPY_PARTS", "MASS_MISMATCH_WARNING", "MassProperties", "descent_m
 #: Parts that make the "canopy" of the descent model (cloth and its tapes); the lines are
 #: counted on their own.
 CANOPY_PARTS = ("disk", "band", "tapes", "ring_tapes")
-#: Relative difference between a case's mass override and the built parachute above which
-#: a warning names both numbers [-].
+#: Relative difference between a case's mass (centre of mass, inertia) override and the
+#: built parachute above which a warning names both numbers [-].
 MASS_MISMATCH_WARNING = 0.10
 
 
@@ -148,10 +150,50 @@ def mass_properties(structure: StructureMesh, cfg, *, parts: tuple[str, ...] | N
                           centre_of_mass_m=com, inertia_kg_m2=inertia)
 
 
+def _combine(groups: list[tuple[float, NDArray, NDArray]]
+             ) -> tuple[float, NDArray, NDArray]:
+    """(mass, centre of mass, inertia about it) of rigidly joined (m, c, I about c) groups."""
+    m = sum(g[0] for g in groups)
+    com = sum(g[0] * g[1] for g in groups) / m
+    inertia = np.zeros((3, 3))
+    for mi, ci, ii in groups:
+        d = ci - com
+        inertia += ii + mi * (d @ d * np.eye(3) - np.outer(d, d))
+    return m, com, inertia
+
+
+def _resolve(out: dict, cfg, key: str, built: float, what: str, unit: str,
+             source: str) -> None:
+    """``out[key]`` from ``[descent] key`` or ``built`` (``out[source + "_source"]`` says
+    which); an override more than 10 % off warns with both numbers."""
+    override = getattr(cfg.descent, key)
+    out[f"mesh_{key}"] = built
+    if override is None:
+        out[key], out[f"{source}_source"] = built, "mesh"
+        return
+    out[key], out[f"{source}_source"] = float(override), "case"
+    if abs(override - built) > MASS_MISMATCH_WARNING * abs(built):
+        warnings.warn(
+            f"{cfg.case_id}: [descent] {key} = {override:.4g} {unit} differs from the "
+            f"built parachute's {what} {built:.4g} {unit} by "
+            f"{100 * abs(override / built - 1):.0f} % (more than "
+            f"{100 * MASS_MISMATCH_WARNING:.0f} %); the descent model uses the case's "
+            "value", stacklevel=3)
+
+
 def descent_masses(cfg, structure: StructureMesh | None = None) -> dict[str, float | str]:
-    """Canopy (cloth and tapes) and suspension-line masses for the descent model [kg]: from
-    the mesh, unless ``[descent] canopy_mass_kg`` / ``line_mass_kg`` override them; an
-    override more than 10 % from the built parachute logs a warning naming both numbers.
+    """Physical mass properties of the descent model's canopy body (cloth, tapes and
+    suspension lines as one rigid body): from the mesh's constructed shape, unless the
+    ``[descent]`` keys ``canopy_mass_kg``, ``line_mass_kg``, ``canopy_cg_to_hinge_m``,
+    ``canopy_inertia_transverse_kg_m2``, ``canopy_inertia_axial_kg_m2`` override them; an
+    override more than 10 % from the built value logs a warning naming both numbers.
+
+    A mass override scales its parts' mass distribution (cloth and tapes, or lines), so the
+    centre of mass and inertia then default to the built shape carrying the case's masses
+    (identical to the mesh's when no mass is overridden). The centre of mass is measured
+    from the confluence node along the canopy axis (deck +Z, toward the apex); the
+    transverse inertia is the mean of the two principal values across the axis (equal for
+    three or more evenly spaced gores and lines).
 
     Parameters
     ----------
@@ -163,32 +205,38 @@ def descent_masses(cfg, structure: StructureMesh | None = None) -> dict[str, flo
     Returns
     -------
     dict
-        ``canopy_mass_kg``, ``line_mass_kg``, ``mass_kg`` (their sum), the built values
-        ``mesh_canopy_mass_kg``, ``mesh_line_mass_kg`` and ``canopy_source`` /
-        ``line_source`` (``"mesh"`` or ``"case"``).
+        ``canopy_mass_kg``, ``line_mass_kg``, ``mass_kg`` (their sum),
+        ``canopy_cg_to_hinge_m`` [m], ``canopy_inertia_transverse_kg_m2``,
+        ``canopy_inertia_axial_kg_m2`` (about the centre of mass) [kg m2]; each also as
+        ``mesh_<key>`` (the built value it is compared with) and ``canopy_source``,
+        ``line_source``, ``canopy_cg_to_hinge_source``,
+        ``canopy_inertia_transverse_source``, ``canopy_inertia_axial_source``
+        (``"mesh"`` or ``"case"``).
     """
     if structure is None:
         from .structure import build_structure_mesh
 
         structure = build_structure_mesh(cfg, payload=False)
-    mesh_canopy = mass_properties(structure, cfg, parts=CANOPY_PARTS).mass_kg
-    mesh_lines = mass_properties(structure, cfg, parts=("lines",)).mass_kg
-    out: dict[str, float | str] = {"mesh_canopy_mass_kg": mesh_canopy,
-                                   "mesh_line_mass_kg": mesh_lines}
-    d = cfg.descent
-    for key, built, what in (("canopy", mesh_canopy, "canopy (cloth and tapes)"),
-                             ("line", mesh_lines, "suspension-line")):
-        override = getattr(d, f"{key}_mass_kg")
-        if override is None:
-            out[f"{key}_mass_kg"], out[f"{key}_source"] = built, "mesh"
-            continue
-        out[f"{key}_mass_kg"], out[f"{key}_source"] = float(override), "case"
-        if abs(override - built) > MASS_MISMATCH_WARNING * built:
-            warnings.warn(
-                f"{cfg.case_id}: [descent] {key}_mass_kg = {override:.4g} kg differs from the "
-                f"built parachute's {what} mass {built:.4g} kg by "
-                f"{100 * abs(override / built - 1):.0f} % (more than "
-                f"{100 * MASS_MISMATCH_WARNING:.0f} %); the descent model uses the case's "
-                "value", stacklevel=2)
+    cloth = mass_properties(structure, cfg, parts=CANOPY_PARTS)
+    lines = mass_properties(structure, cfg, parts=("lines",))
+    out: dict[str, float | str] = {}
+    _resolve(out, cfg, "canopy_mass_kg", cloth.mass_kg, "canopy (cloth and tapes) mass",
+             "kg", "canopy")
+    _resolve(out, cfg, "line_mass_kg", lines.mass_kg, "suspension-line mass", "kg", "line")
+    groups = [(float(out[f"{key}_mass_kg"]), mp.centre_of_mass_m,
+               np.asarray(mp.inertia_kg_m2) * (float(out[f"{key}_mass_kg"]) / mp.mass_kg))
+              for key, mp in (("canopy", cloth), ("line", lines)) if mp.mass_kg > 0]
+    _, com, inertia = _combine(groups)
+    hinge = structure.coordinates("reference")[structure.node_set("confluence")[0]]
+    _resolve(out, cfg, "canopy_cg_to_hinge_m", float(com[2] - hinge[2]),
+             "canopy + lines centre-of-mass distance from the confluence point", "m",
+             "canopy_cg_to_hinge")
+    _resolve(out, cfg, "canopy_inertia_transverse_kg_m2",
+             float(0.5 * (inertia[0, 0] + inertia[1, 1])),
+             "canopy + lines transverse inertia about its centre of mass", "kg m2",
+             "canopy_inertia_transverse")
+    _resolve(out, cfg, "canopy_inertia_axial_kg_m2", float(inertia[2, 2]),
+             "canopy + lines axial inertia about its centre of mass", "kg m2",
+             "canopy_inertia_axial")
     out["mass_kg"] = float(out["canopy_mass_kg"]) + float(out["line_mass_kg"])
     return out
