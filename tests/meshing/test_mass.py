@@ -229,3 +229,15 @@ def test_mass_override_scales_the_built_distribution(seed):
         2 * cloth.inertia_kg_m2[2, 2] + lines.inertia_kg_m2[2, 2], rel=1e-12)
     # nothing overridden but the mass: no warning about the centre of mass or inertia
     assert got["canopy_cg_to_hinge_source"] == got["canopy_inertia_axial_source"] == "mesh"
+
+
+def test_mesh_report_states_what_the_descent_model_uses(seed):
+    from parafsi.meshing import mesh_report
+
+    cfg, m = seed
+    dm = mesh_report(m, None, cfg)["mass"]["descent"]
+    canopy = DescentSystem.from_case(cfg).canopy
+    assert dm["canopy_cg_to_hinge_m"] == pytest.approx(canopy.cg_to_hinge_m, rel=1e-12)
+    assert (dm["canopy_inertia_transverse_kg_m2"], dm["canopy_inertia_axial_kg_m2"]) == \
+        pytest.approx(canopy.inertia_kg_m2, rel=1e-12)
+    assert dm["canopy_cg_to_hinge_source"] == "mesh"
