@@ -192,7 +192,7 @@ def descent_masses(cfg, structure: StructureMesh | None = None) -> dict[str, flo
     centre of mass and inertia then default to the built shape carrying the case's masses
     (identical to the mesh's when no mass is overridden). The centre of mass is measured
     from the confluence node along the canopy axis (deck +Z, toward the apex); the
-    transverse inertia is the mean of the two principal values across the axis (equal for
+    transverse inertia is the mean of I_xx and I_yy about the centre of mass (equal for
     three or more evenly spaced gores and lines).
 
     Parameters
