@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import concurrent.futures as cf
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from ._cases import CaseOutcome
+from ._cases import CaseOutcome, SolveOptions, SolveReport, default_jobs, find_cases
 
-__all__ = ["map_cases"]
+__all__ = ["case_backend_run", "map_cases"]
 
 
 def map_cases(worker: Callable[..., CaseOutcome], directories: Sequence[Path], *,
@@ -57,3 +58,39 @@ def map_cases(worker: Callable[..., CaseOutcome], directories: Sequence[Path], *
                 progress(done, n)
     return [results[i] for i in range(n)]
 
+
+
+def case_backend_run(backend: str, worker: Callable[[Path], CaseOutcome]
+                     ) -> Callable[[Path, SolveOptions, Callable[[int, int], None] | None],
+                                   SolveReport]:
+    """The ``run`` of a backend that solves every case of a directory with ``worker``.
+
+    The run finds the cases (:func:`~._cases.find_cases`), maps ``worker`` over them
+    (:func:`map_cases`: ``options.jobs`` processes, or the Dask scheduler) and reports
+    them under ``backend``; the embedded and structural backends share it.
+
+    Parameters
+    ----------
+    backend : str
+        The backend's registry name, recorded in the report.
+    worker : callable
+        ``worker(case_dir) -> CaseOutcome``, module level (it is pickled), never raising for
+        a case failure.
+
+    Returns
+    -------
+    callable
+        ``run(directory, options, progress) -> SolveReport``.
+    """
+
+    def run(directory: Path, options: SolveOptions,
+            progress: Callable[[int, int], None] | None) -> SolveReport:
+        t0 = time.perf_counter()
+        cases = find_cases(directory)
+        jobs = options.jobs or default_jobs()
+        outcomes = map_cases(worker, cases, jobs=jobs, progress=progress,
+                             scheduler=options.dask_scheduler)
+        return SolveReport(backend=backend, directory=directory, outcomes=tuple(outcomes),
+                           wall_time_s=time.perf_counter() - t0, jobs=min(jobs, len(cases)))
+
+    return run

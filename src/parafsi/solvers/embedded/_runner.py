@@ -11,7 +11,6 @@ from __future__ import annotations
 import contextlib
 import os
 import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -21,8 +20,8 @@ from ... import __version__
 from ..._exceptions import ParafsiError
 from ..._io import atomic_open, atomic_write_json
 from ...config import read_case_json
-from .._cases import CaseOutcome, SolveOptions, SolveReport, default_jobs, find_cases
-from .._parallel import map_cases
+from .._cases import CaseOutcome
+from .._parallel import case_backend_run
 from .._registry import Backend, register_backend
 from ._model import MODEL_NAME, MODEL_VERSION, InflationHistory, InflationModelError, simulate
 from ._params import EmbeddedSettings, InflationParameters
@@ -189,17 +188,7 @@ def run_case(directory: str | os.PathLike, settings: EmbeddedSettings | None = N
                        peak_time_s=t_peak)
 
 
-def _run(directory: Path, options: SolveOptions,
-         progress: Callable[[int, int], None] | None) -> SolveReport:
-    t0 = time.perf_counter()
-    cases = find_cases(directory)
-    jobs = options.jobs or default_jobs()
-    outcomes = map_cases(run_case, cases, jobs=jobs, progress=progress,
-                         scheduler=options.dask_scheduler)
-    return SolveReport(backend="embedded", directory=directory, outcomes=tuple(outcomes),
-                       wall_time_s=time.perf_counter() - t0, jobs=min(jobs, len(cases)))
-
-
-register_backend(Backend(name="embedded", source=SOURCE, run=_run,
+register_backend(Backend(name="embedded", source=SOURCE,
+                         run=case_backend_run("embedded", run_case),
                          description="semi-empirical inflation model (no licence needed; "
                                      "results carry source = embedded)"))

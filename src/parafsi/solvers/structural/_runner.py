@@ -25,8 +25,8 @@ import numpy as np
 from ... import __version__
 from ..._exceptions import ParafsiError
 from ..._io import atomic_open, atomic_write_json
-from .._cases import CaseOutcome, SolveOptions, SolveReport, default_jobs, find_cases
-from .._parallel import map_cases
+from .._cases import CaseOutcome
+from .._parallel import case_backend_run
 from .._registry import Backend, register_backend
 from ._air import AirModel, AirSettings, canopy_geometry
 from ._contact import SelfContact
@@ -366,18 +366,8 @@ def run_case(directory: str | os.PathLike, *, end_time_s: float | None = None,
                        peak_time_s=t_peak)
 
 
-def _run(directory: Path, options: SolveOptions,
-         progress: Callable[[int, int], None] | None) -> SolveReport:
-    t0 = time.perf_counter()
-    cases = find_cases(directory)
-    jobs = options.jobs or default_jobs()
-    outcomes = map_cases(run_case, cases, jobs=jobs, progress=progress,
-                         scheduler=options.dask_scheduler)
-    return SolveReport(backend="structural", directory=directory, outcomes=tuple(outcomes),
-                       wall_time_s=time.perf_counter() - t0, jobs=min(jobs, len(cases)))
-
-
-register_backend(Backend(name="structural", source=SOURCE, run=_run,
+register_backend(Backend(name="structural", source=SOURCE,
+                         run=case_backend_run("structural", run_case),
                          description="explicit membrane/cable solver of the deck's own "
                                      "structure with a control-volume air model (no "
                                      "licence; results carry source = structural)"))
