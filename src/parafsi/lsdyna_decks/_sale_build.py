@@ -9,11 +9,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._exceptions import ParameterError
-from ..constants import GAMMA_AIR
 from ..meshing.model import PART_IDS
-from . import keywords as K
 from . import sale as S
 from . import tables as T
+from ._air import air_material_cards
 from ._ids import AIR_FILE, IDS
 
 __all__ = ["SALE_IDS", "sale_air", "sale_fill_velocity", "sale_inflow_nodes", "sale_mesh",
@@ -29,15 +28,9 @@ def sale_air(b: Any) -> None:
     """Air material and EOS, the S-ALE multi-material group (no air *PART: the mesh part is
     generated with the mesh), and the air part set holding the mesh part."""
     fl = b.cfg.flow
-    e0 = fl.pressure_pa / (GAMMA_AIR - 1.0)
     pid = PART_IDS["air"]
     b.deck.add(
-        K.MatNull(mid=pid, ro=b.u(fl.density_kg_m3, "density"),
-                  mu=(b.u(b.cfg.solver.air_viscosity_pa_s, "viscosity")
-                      if b.cfg.solver.air_viscosity_pa_s else None)),
-        K.EosLinearPolynomial(eosid=IDS["eos_air"], c0=0.0, c1=0.0, c2=0.0, c3=0.0,
-                              c4=GAMMA_AIR - 1.0, c5=GAMMA_AIR - 1.0, c6=0.0,
-                              e0=b.u(e0, "pressure"), v0=1.0),
+        *air_material_cards(b),
         S.AleStructuredMultiMaterialGroup(ammgnm=AIR_GROUP, mid=pid, eosid=IDS["eos_air"],
                                           pref=b.u(fl.pressure_pa, "pressure")),
         T.SetPartList(title="air (the S-ALE mesh part)", sid=IDS["part_set_air"],

@@ -34,13 +34,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._exceptions import ParameterError
-from ..constants import GAMMA_AIR
 from ..meshing.material_axes import warp_angles_deg
 from ..meshing.model import PART_IDS, AirBoxMesh, StructureMesh
 from ..units import UnitSystem
 from ..units import deck_unit_system as unit_system
 from . import keywords as K
 from . import tables as T
+from ._air import air_internal_energy_pa, air_material_cards
 from ._ids import AIR_FILE, IDS, STRUCTURE_FILE
 from ._sale_build import (
     sale_air,
@@ -415,8 +415,8 @@ class _Builder:
     def air(self) -> None:
         if self.structured:
             return sale_air(self)
-        fl, sv, pid = self.cfg.flow, self.cfg.solver, PART_IDS["air"]
-        e0 = fl.pressure_pa / (GAMMA_AIR - 1.0)
+        sv, pid = self.cfg.solver, PART_IDS["air"]
+        e0 = air_internal_energy_pa(self.cfg)
         hg = IDS["hourglass_air"]
         self.deck.add(K.Hourglass(hgid=hg, ihq=sv.air_hourglass_type,
                                   qm=sv.air_hourglass_coefficient))
@@ -425,12 +425,7 @@ class _Builder:
             K.Part(heading="air (multi-material ALE)", pid=pid, secid=pid, mid=pid,
                    eosid=IDS["eos_air"], hgid=hg),
             K.SectionSolid(secid=pid, elform=11),
-            K.MatNull(mid=pid, ro=self.u(fl.density_kg_m3, "density"),
-                      mu=(self.u(self.cfg.solver.air_viscosity_pa_s, "viscosity")
-                          if self.cfg.solver.air_viscosity_pa_s else None)),
-            K.EosLinearPolynomial(eosid=IDS["eos_air"], c0=0.0, c1=0.0, c2=0.0, c3=0.0,
-                                  c4=GAMMA_AIR - 1.0, c5=GAMMA_AIR - 1.0, c6=0.0,
-                                  e0=self.u(e0, "pressure"), v0=1.0),
+            *air_material_cards(self),
             K.AleMultiMaterialGroup(groups=(K.AmmgEntry(sid=IDS["part_set_air"], idtype=0),)),
             T.SetPartList(title="air (every air part)", sid=IDS["part_set_air"],
                           parts=np.array(air_parts)))
