@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from .._exceptions import ParameterError
-from ._predict import _floats, _pick_case
+from ._predict import _floats, _pick_case, add_descent_inputs
 
 __all__ = ["PLAN_FORMAT", "add_args", "plan_document", "region_geojson", "run"]
 
@@ -26,13 +26,7 @@ PLAN_FORMAT_VERSION = 1
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     """Options of ``parafsi plan``."""
-    parser.add_argument("--case", required=True, metavar="CASE.toml",
-                        help="case file ([payload], [descent]; a [sweep] uses its "
-                             "finite-mass case, else its base)")
-    parser.add_argument("--table", required=True, metavar="TABLE_DIR",
-                        help="AeroTable directory (parafsi fit output)")
-    parser.add_argument("--wind", required=True, metavar="WIND",
-                        help="wind profile (CSV or JSON, the file parafsi predict reads)")
+    add_descent_inputs(parser)
     area = parser.add_mutually_exclusive_group(required=True)
     area.add_argument("--area", metavar="AREA.geojson", default=None,
                       help="landing area: GeoJSON polygon, or point with radius_m")

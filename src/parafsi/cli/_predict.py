@@ -31,15 +31,23 @@ def _floats(text: str, n: int, what: str) -> list[float]:
     return values
 
 
-def add_args(parser: argparse.ArgumentParser) -> None:
-    """Options of ``parafsi predict``."""
+def add_descent_inputs(parser: argparse.ArgumentParser) -> None:
+    """The options every descent command reads: ``--case``, ``--table``, ``--wind``
+    (``parafsi predict`` and ``parafsi plan``)."""
     parser.add_argument("--case", required=True, metavar="CASE.toml",
                         help="case file ([payload], [descent]; a [sweep] uses its "
                              "finite-mass case, else its base)")
     parser.add_argument("--table", required=True, metavar="TABLE_DIR",
                         help="AeroTable directory (parafsi fit output)")
-    parser.add_argument("--wind", required=True, metavar="WIND.csv",
-                        help="wind profile: altitude_agl_m, speed_m_s, direction_deg (from)")
+    parser.add_argument("--wind", required=True, metavar="WIND",
+                        help="wind profile, CSV or JSON: altitude above ground, speed and "
+                             "direction the wind blows from, or north/east components "
+                             "(docs/formats.md)")
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    """Options of ``parafsi predict``."""
+    add_descent_inputs(parser)
     parser.add_argument("--release", required=True, metavar="LAT,LON,HEIGHT_M",
                         type=lambda s: _floats(s, 3, "LAT,LON,HEIGHT_M"),
                         help="release fix: latitude, longitude [deg], height above ground [m]")
