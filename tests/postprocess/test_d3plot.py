@@ -144,7 +144,7 @@ def test_real_plate_area_matches_shapely(shared_fixtures):
     x = d3plot_area(run / "d3plot", units=units, axis=(1, 0, 0))
     assert z.area_m2[0] == pytest.approx(300 * 30 * 1e-6, abs=z.error_bound_m2[0])
     # the last state against an independent exact union (shapely) of its triangles
-    from parafsi.postprocess._lasso import lasso_dyna
+    from parafsi._lasso import lasso_dyna
 
     d = lasso_dyna().D3plot(str(run / "d3plot"), buffered_reading=True, state_filter={11},
                             state_array_filter=["node_displacement"])

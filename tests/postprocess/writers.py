@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from parafsi.postprocess._lasso import lasso_dyna
+from parafsi._lasso import lasso_dyna
 
 
 def e(x: float, width: int = 12, dec: int = 5) -> str:

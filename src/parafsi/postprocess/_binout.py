@@ -17,10 +17,10 @@ from pathlib import Path
 import numpy as np
 
 from .._exceptions import ReadError
+from .._lasso import lasso_dyna
 from ._ascii import ASCII_FORMATS
 from ._channels import dimension_of
 from ._history import Channel, TimeHistory
-from ._lasso import lasso_dyna
 
 __all__ = ["binout_files", "is_lsda", "read_binout"]
 

@@ -27,9 +27,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._exceptions import ParameterError, ReadError
+from .._lasso import lasso_dyna
 from ..units import UnitSystem
 from ._area import DEFAULT_RESOLUTION, projected_area
-from ._lasso import lasso_dyna
 
 __all__ = ["AreaHistory", "D3plotInfo", "d3plot_area", "d3plot_family", "family_gaps",
            "inspect_d3plot", "is_d3plot_base", "select_canopy_parts"]

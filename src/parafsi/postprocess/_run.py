@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from .._exceptions import ParameterError, ReadError
+from .._lasso import lasso_notes
 from ..units import UNIT_SYSTEMS
 from ..units import unit_system as unit_system_named
 from ._area import DEFAULT_RESOLUTION, check_resolution
@@ -29,7 +30,6 @@ from ._binout import BINOUT_NAME, is_lsda, read_binout
 from ._d3plot import D3PLOT_NAME, AreaHistory, d3plot_area, is_d3plot_base
 from ._forces import find_force
 from ._history import TimeHistory
-from ._lasso import lasso_notes
 from ._native import NATIVE_RESULT, read_native
 from ._result import RunResult, Series, make_series
 from ._status import _STDOUT_NAMES, read_status

@@ -33,9 +33,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._exceptions import ReadError
+from .._lasso import lasso_dyna
 from ..constants import GAMMA_AIR
 from ..units import unit_system as get_unit_system
-from ._lasso import lasso_dyna
 
 __all__ = ["PRESSURE_TOLERANCE", "VELOCITY_TOLERANCE", "TunnelCheck", "check_empty_tunnel"]
 

@@ -25,6 +25,7 @@ import numpy as np
 from ... import __version__
 from ..._exceptions import ParafsiError
 from ..._io import atomic_open, atomic_write_json
+from ..._lasso import lasso_dyna
 from .._cases import CaseOutcome
 from .._parallel import case_backend_run
 from .._registry import Backend, register_backend
@@ -228,24 +229,8 @@ def _write_secforc(path: Path, model: StructuralModel, h: StructuralHistory) -> 
     _write_lines(path, lines)
 
 
-def _lasso_dyna():
-    """``lasso.dyna`` with the root logger restored (lasso calls ``logging.basicConfig`` on
-    import; the same guard as ``parafsi.postprocess._lasso``, which solvers may not import)."""
-    import logging
-
-    root = logging.getLogger()
-    handlers, level = list(root.handlers), root.level
-    import lasso.dyna as dyna
-
-    for hd in list(root.handlers):
-        if hd not in handlers:
-            root.removeHandler(hd)
-    root.setLevel(level)
-    return dyna
-
-
 def _write_d3plot(directory: Path, model: StructuralModel, h: StructuralHistory) -> None:
-    dyna = _lasso_dyna()
+    dyna = lasso_dyna()
     at = dyna.ArrayType
     d = dyna.D3plot()
     l_s, t_s = model.units.scale("length"), model.units.scale("time")
