@@ -28,11 +28,11 @@ from pathlib import Path
 import numpy as np
 import shapely
 
+from parafsi._lasso import lasso_dyna
 from parafsi.config import CaseConfig
 from parafsi.meshing import build_structure_mesh
 from parafsi.postprocess import UNIT_SYSTEMS, d3plot_area, projected_area
 from parafsi.postprocess._area import shell_triangles
-from parafsi.postprocess._lasso import lasso_dyna
 
 TARGET_SHELL_STATES_PER_S = 5.0e6
 
