@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from .._exceptions import ParameterError
-from ._predict import _floats, _pick_case, add_descent_inputs
+from ._predict import _floats, _pick_case, add_descent_inputs, add_monte_carlo_options
 
 __all__ = ["PLAN_FORMAT", "add_args", "plan_document", "region_geojson", "run"]
 
@@ -46,12 +46,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                              "descent.aircraft_airspeed_m_s)")
     parser.add_argument("-o", "--output", default="plan", metavar="DIR",
                         help="output folder (default: ./plan)")
-    parser.add_argument("--samples", type=int, default=None,
-                        help="Monte Carlo samples (default descent.mc_samples)")
-    parser.add_argument("--seed", type=int, default=None,
-                        help="Monte Carlo seed (default descent.mc_seed)")
-    parser.add_argument("--model", choices=("9dof", "6dof", "3dof"), default=None,
-                        help="descent model (default descent.model)")
+    add_monte_carlo_options(parser)
     parser.add_argument("--grid", type=int, default=200, metavar="N",
                         help="release-point grid nodes per side (default 200)")
     parser.add_argument("--direct", action="store_true",

@@ -45,6 +45,17 @@ def add_descent_inputs(parser: argparse.ArgumentParser) -> None:
                              "(docs/formats.md)")
 
 
+def add_monte_carlo_options(parser: argparse.ArgumentParser) -> None:
+    """``--samples``, ``--seed`` and ``--model``, each defaulting to the case's
+    ``[descent]`` value (``parafsi predict`` and ``parafsi plan``)."""
+    parser.add_argument("--samples", type=int, default=None,
+                        help="Monte Carlo samples (default descent.mc_samples)")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="Monte Carlo seed (default descent.mc_seed)")
+    parser.add_argument("--model", choices=("9dof", "6dof", "3dof"), default=None,
+                        help="descent model (default descent.model)")
+
+
 def add_args(parser: argparse.ArgumentParser) -> None:
     """Options of ``parafsi predict``."""
     add_descent_inputs(parser)
@@ -63,12 +74,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                       help="circular landing area")
     parser.add_argument("-o", "--output", default="prediction", metavar="DIR",
                         help="output folder (default: ./prediction)")
-    parser.add_argument("--samples", type=int, default=None,
-                        help="Monte Carlo samples (default descent.mc_samples)")
-    parser.add_argument("--seed", type=int, default=None,
-                        help="Monte Carlo seed (default descent.mc_seed)")
-    parser.add_argument("--model", choices=("9dof", "6dof", "3dof"), default=None,
-                        help="descent model (default descent.model)")
+    add_monte_carlo_options(parser)
     parser.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                         help="override a case value, e.g. descent.turbulence=true")
     parser.add_argument("--dask", default=None, metavar="tcp://HOST:PORT",
